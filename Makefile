@@ -1,0 +1,36 @@
+# Two entry points for a newcomer: `make reproduce` and `make test`. Both create .venv/ with the pinned
+# dependencies first (envs/requirements.txt), so a fresh machine needs only Python 3.11 and the registries.
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+CORES  ?= all
+
+.PHONY: venv reproduce report test test-fast lint lock clean
+
+venv: $(STAMP)
+
+$(STAMP): envs/requirements.txt pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip==24.3.1 setuptools==80.9.0
+	$(BIN)/pip install --quiet -r envs/requirements.txt
+	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+reproduce: $(STAMP)
+	$(BIN)/snakemake --profile workflow/profiles/default --cores $(CORES)
+	$(BIN)/snakemake --profile workflow/profiles/default --report results/report.html
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/snakemake --lint
+
+lock:
+	rm -rf /tmp/exomuscle-lock && $(PYTHON) -m venv /tmp/exomuscle-lock
+	/tmp/exomuscle-lock/bin/pip install --quiet ".[test]"
+	/tmp/exomuscle-lock/bin/pip freeze --exclude exomuscle > envs/requirements.txt
+
+clean:
+	rm -rf results .snakemake
