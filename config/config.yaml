@@ -1,0 +1,47 @@
+# The default study: synthetic recordings of the study's subject and four tasks (runs offline, no data needed).
+# Every key is documented in config/schema.yaml and config/README.md; the schema is enforced at start-up.
+study: synthetic
+data_root: ../shared
+
+subject:
+  id: s01
+  sex: male
+  age_y: 25
+  mass_kg: 90.0
+  height_m: 1.93
+
+tasks: [efe, es, zc, ar]
+
+recordings:
+  source: synthetic
+  lab_up_axis: z
+  synthetic:
+    seed: 2026
+    rate_hz: 100.0
+    markerset: study_29
+    noise_mm: 1.0
+    landmark_error_mm: 1.0
+    placement_error_mm: 5.0
+    soft_tissue_artefact_mm: 0.0
+    thorax_sway_deg: 2.0
+
+kinematics:
+  calibration:
+    scaling: static
+    glenohumeral_centre: score
+    elbow_axis: model
+    relocate_markers: true
+  ik:
+    max_gap_frames: 10
+    max_iterations: 100
+    tolerance: 1.0e-10
+    marker_weights: {}
+  filter:
+    cutoff_hz: 6.0
+    order: 4
+
+dynamics:
+  gravity_m_s2: 9.81
+
+report:
+  dpi: 120
