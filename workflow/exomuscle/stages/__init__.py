@@ -1,0 +1,1 @@
+"""Stage entry points: what each Snakemake rule does, callable from tests without Snakemake."""

@@ -1,0 +1,109 @@
+# Kinematic identification and inverse dynamics: calibrate each subject, then IK and ID per task.
+
+
+def _calibration_inputs(wildcards):
+    trials = calibration_trials(wildcards.subject)
+    return [t["path"] for t in trials.values() if t]
+
+
+rule calibrate_subject:
+    input:
+        _calibration_inputs,
+    output:
+        model=f"{KIN}/calibration/{{subject}}/model.json",
+        report=f"{KIN}/calibration/{{subject}}/calibration.json",
+    params:
+        subject=lambda w: subject_params(w.subject),
+        trials=lambda w: calibration_trials(w.subject),
+        calibration=config["kinematics"]["calibration"],
+        max_gap_frames=config["kinematics"]["ik"]["max_gap_frames"],
+    log:
+        f"logs/{STUDY}/kinematics/calibrate_{{subject}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/kinematics/calibrate_{{subject}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=1500,
+        runtime=10,
+    script:
+        "../scripts/calibrate_subject.py"
+
+
+rule inverse_kinematics:
+    input:
+        trial=lambda w: task_trial(w.task)["path"],
+        model=lambda w: f"{KIN}/calibration/{task_subject(w.task)}/model.json",
+    output:
+        q_raw=f"{KIN}/{{task}}/q_raw.csv",
+        residuals=f"{KIN}/{{task}}/marker_residuals.csv",
+        thorax=f"{KIN}/{{task}}/thorax_pose.csv",
+        gaps=f"{KIN}/{{task}}/gaps.csv",
+    params:
+        trial=lambda w: task_trial(w.task),
+        ik=config["kinematics"]["ik"],
+    wildcard_constraints:
+        task="|".join(TASKS),
+    log:
+        f"logs/{STUDY}/kinematics/ik_{{task}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/kinematics/ik_{{task}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=1500,
+        runtime=20,
+    script:
+        "../scripts/inverse_kinematics.py"
+
+
+rule inverse_dynamics:
+    input:
+        q_raw=f"{KIN}/{{task}}/q_raw.csv",
+        thorax=f"{KIN}/{{task}}/thorax_pose.csv",
+        model=lambda w: f"{KIN}/calibration/{task_subject(w.task)}/model.json",
+    output:
+        kinematics=f"{KIN}/{{task}}/kinematics.csv",
+        mot=f"{KIN}/{{task}}/q.mot",
+        torques=f"{KIN}/{{task}}/torques.csv",
+        sto=f"{KIN}/{{task}}/torques.sto",
+    params:
+        filter=config["kinematics"]["filter"],
+        dynamics=config["dynamics"],
+        lab_up_axis=config["recordings"]["lab_up_axis"],
+    wildcard_constraints:
+        task="|".join(TASKS),
+    log:
+        f"logs/{STUDY}/kinematics/id_{{task}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/kinematics/id_{{task}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/inverse_dynamics.py"
+
+
+rule kinematics_summary:
+    input:
+        kinematics=expand(f"{KIN}/{{task}}/kinematics.csv", task=TASKS),
+        residuals=expand(f"{KIN}/{{task}}/marker_residuals.csv", task=TASKS),
+        truth=[truth_csv(t) for t in TASKS] if SOURCE == "synthetic" else [],
+    output:
+        summary=f"{KIN}/summary.csv",
+    params:
+        study=STUDY,
+        tasks=TASKS,
+    log:
+        f"logs/{STUDY}/kinematics/summary.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/kinematics/summary.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/kinematics_summary.py"

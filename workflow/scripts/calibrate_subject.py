@@ -1,0 +1,9 @@
+"""Rule calibrate_subject: the subject's scaled model from its static (and functional) trial."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.kinematics import calibrate_subject  # noqa: E402
+
+p = snakemake.params
+calibrate_subject(p.trials["static"], p.trials["functional"], p.subject, p.subject["markerset"], p.calibration,
+                  p.max_gap_frames, snakemake.output.model, snakemake.output.report)

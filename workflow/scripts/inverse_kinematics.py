@@ -1,0 +1,9 @@
+"""Rule inverse_kinematics: q(t) of one task and its marker residuals."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.kinematics import identify_trial  # noqa: E402
+
+o = snakemake.output
+identify_trial(snakemake.params.trial, snakemake.input.model, snakemake.params.ik, o.q_raw, o.residuals, o.thorax,
+               o.gaps, label=snakemake.wildcards.task)

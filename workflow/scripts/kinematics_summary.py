@@ -1,0 +1,13 @@
+"""Rule kinematics_summary: results/kinematics/<study>/summary.csv, one row per (task, coordinate)."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.kinematics import summary_rows, write_summary  # noqa: E402
+from exomuscle.stages.recordings import coordinate_names  # noqa: E402
+
+i, p = snakemake.input, snakemake.params
+truth = list(i.truth) or [None] * len(p.tasks)
+rows = []
+for task, kin, res, tru in zip(p.tasks, i.kinematics, i.residuals, truth):
+    rows += summary_rows(p.study, task, kin, res, coordinate_names(), tru)
+write_summary(rows, snakemake.output.summary)

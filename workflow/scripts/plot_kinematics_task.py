@@ -1,0 +1,15 @@
+"""Rule plot_kinematics_task: angles, marker residuals and torques of one task."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle import plots  # noqa: E402
+from exomuscle.stages.recordings import coordinate_names  # noqa: E402
+
+i, o = snakemake.input, snakemake.output
+task = snakemake.wildcards.task
+title = plots.TASK_TITLES.get(task, task)
+dpi = snakemake.params.report["dpi"]
+names = coordinate_names()
+plots.joint_angles(i.kinematics, names, o.angles, title, dpi, truth_csv=i.truth or None)
+plots.marker_residuals(i.residuals, o.residuals, title, dpi)
+plots.joint_torques(i.torques, names, o.torques, title, dpi)
