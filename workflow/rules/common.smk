@@ -7,6 +7,7 @@ TASKS = list(config["tasks"])
 DATA_ROOT = Path(config["data_root"])
 REC = f"results/recordings/{STUDY}"
 KIN = f"results/kinematics/{STUDY}"
+FIG = f"results/figures/{STUDY}"
 ENV = "../../envs/exomuscle.yaml"
 
 
@@ -61,3 +62,11 @@ def truth_csv(task):
 
 def kinematics_outputs():
     return [f"{KIN}/summary.csv"] + [f"{KIN}/{t}/torques.sto" for t in TASKS]
+
+
+def calibration_inputs(wildcards):
+    return [t["path"] for t in calibration_trials(wildcards.subject).values() if t]
+
+
+def report_figures():
+    return [f"{FIG}/kinematics/summary.png"] + expand(f"{FIG}/kinematics/{{task}}_angles.png", task=TASKS)

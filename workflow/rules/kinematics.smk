@@ -1,14 +1,9 @@
 # Kinematic identification and inverse dynamics: calibrate each subject, then IK and ID per task.
 
 
-def _calibration_inputs(wildcards):
-    trials = calibration_trials(wildcards.subject)
-    return [t["path"] for t in trials.values() if t]
-
-
 rule calibrate_subject:
     input:
-        _calibration_inputs,
+        calibration_inputs,
     output:
         model=f"{KIN}/calibration/{{subject}}/model.json",
         report=f"{KIN}/calibration/{{subject}}/calibration.json",

@@ -1,6 +1,4 @@
 # Figures for the HTML report (snakemake --report): every figure carries a caption in workflow/report/.
-FIG = f"results/figures/{STUDY}"
-
 
 rule plot_kinematics_task:
     input:
@@ -51,7 +49,3 @@ rule plot_kinematics_summary:
         runtime=5,
     script:
         "../scripts/plot_kinematics_summary.py"
-
-
-def report_figures():
-    return [f"{FIG}/kinematics/summary.png"] + expand(f"{FIG}/kinematics/{{task}}_angles.png", task=TASKS)
