@@ -5,6 +5,8 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= all
+CONFIG ?=
+CONFIGFLAG := $(if $(CONFIG),--configfile $(CONFIG),)
 
 .PHONY: venv reproduce report test test-fast lint lock clean
 
@@ -18,8 +20,8 @@ $(STAMP): envs/requirements.txt pyproject.toml
 	touch $(STAMP)
 
 reproduce: $(STAMP)
-	$(BIN)/snakemake --profile workflow/profiles/default --cores $(CORES)
-	$(BIN)/snakemake --profile workflow/profiles/default --report results/report.html
+	$(BIN)/snakemake --profile workflow/profiles/default --cores $(CORES) $(CONFIGFLAG)
+	$(BIN)/snakemake --profile workflow/profiles/default $(CONFIGFLAG) --report results/report.html
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

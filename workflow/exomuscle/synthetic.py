@@ -71,6 +71,11 @@ TASKS: dict[str, list[tuple[float, dict]]] = {
 }
 TRIALS = tuple(TASKS)
 
+
+def synthetic_trial_index_of(trial: str) -> int:
+    """Each trial draws its own noise stream from the seed."""
+    return TRIALS.index(trial)
+
 # Scapulohumeral rhythm: girdle motion (deg) per degree of humeral elevation (Inman; McClure et al. 2001).
 RHYTHM = {"ac_upward_rotation": 0.30, "sc_elevation": 0.12, "sc_protraction": -0.08, "ac_tilt": 0.05}
 

@@ -13,7 +13,7 @@ from exomuscle.markers import MarkerData, read_markers
 from exomuscle.markerset import load_markerset
 from exomuscle.model.definition import load_skeleton
 from exomuscle.model.scaling import Subject
-from exomuscle.synthetic import TASKS, SyntheticSettings, synthesize
+from exomuscle.synthetic import SyntheticSettings, synthesize, synthetic_trial_index_of
 
 log = logging.getLogger(__name__)
 CALIBRATION_TRIALS = ("static", "functional")
@@ -23,17 +23,13 @@ def coordinate_names() -> list[str]:
     return [c["name"] for j in load_skeleton()["joints"] for c in j["coordinates"]]
 
 
-def synthetic_trial_index(trial: str) -> int:
-    return list(TASKS).index(trial)
-
-
 def write_synthetic_trial(trial: str, subject_cfg: dict, synthetic_cfg: dict, out_trc: str, out_truth_mot: str,
                           out_truth_csv: str, out_record: str) -> None:
     """One synthetic trial: markers (TRC, mm, lab frame) and the true joint angles beside them."""
     subject = Subject.from_config(subject_cfg)
     markerset = load_markerset(synthetic_cfg["markerset"])
     settings = SyntheticSettings.from_config(synthetic_cfg)
-    data, q, record = synthesize(subject, markerset, trial, settings, synthetic_trial_index(trial))
+    data, q, record = synthesize(subject, markerset, trial, settings, synthetic_trial_index_of(trial))
     write_trc(out_trc, data, units="mm")
     names = coordinate_names()
     write_mot(out_truth_mot, data.time, {n: np.rad2deg(q[:, k]) for k, n in enumerate(names)}, in_degrees=True,

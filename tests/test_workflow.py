@@ -1,0 +1,108 @@
+"""The workflow end to end on a tiny config, and exact partial reruns from the per-section params.
+
+One real run of the kinematics stage (E.FE only) in a copy of the workflow, then dry runs with one setting
+changed at a time: only the jobs that read that setting, and their downstream jobs, are planned.
+"""
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from exomuscle.io import read_mot
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+pytestmark = pytest.mark.slow
+
+
+def _snakemake(workdir: Path, *args: str) -> str:
+    proc = subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=workdir, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc.stdout + proc.stderr
+
+
+def _planned(workdir: Path, override: dict) -> dict[str, int]:
+    """Jobs a dry run plans (rule -> count) with `override` merged over the tiny config."""
+    extra = workdir / "override.yaml"
+    extra.write_text(yaml.safe_dump(override))
+    out = _snakemake(workdir, "-n", "--configfile", "tiny.yaml", str(extra))
+    stats = re.search(r"Job stats:\n(.*?)\ntotal", out, re.S)
+    if stats is None:
+        return {}
+    rows = [line.split() for line in stats.group(1).splitlines()[2:]]
+    return {r[0]: int(r[1]) for r in rows if len(r) == 2}
+
+
+@pytest.fixture(scope="module")
+def workflow_run(tmp_path_factory) -> Path:
+    work = tmp_path_factory.mktemp("workflow")
+    for item in ("Snakefile", "workflow", "config", "resources", "envs"):
+        src = REPO / item
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
+    (work / "tiny.yaml").write_text(yaml.safe_dump({"study": "tiny", "tasks": ["efe"]}))
+    _snakemake(work, "--configfile", "tiny.yaml")
+    return work
+
+
+def test_kinematics_stage_end_to_end(workflow_run):
+    kin = workflow_run / "results" / "kinematics" / "tiny"
+    summary = pd.read_csv(kin / "summary.csv")
+    assert list(summary.columns) == ["study", "task", "coordinate", "rmse_vs_truth_deg", "range_deg",
+                                     "marker_rms_mm"]
+    assert len(summary) == 12 and set(summary["task"]) == {"efe"}
+    by = summary.set_index("coordinate")
+    assert by.loc["elbow_flexion", "rmse_vs_truth_deg"] < 1.0
+    assert by.loc["pro_sup", "rmse_vs_truth_deg"] < 1.0
+    assert (summary["rmse_vs_truth_deg"] < 3.0).all()
+    assert (summary["marker_rms_mm"] < 2.0).all()
+    assert by.loc["elbow_flexion", "range_deg"] == pytest.approx(125.0, abs=3.0)
+    mot, header = read_mot(kin / "efe" / "q.mot")
+    assert header["inDegrees"] is True and "elbow_flexion" in mot
+    sto, _ = read_mot(kin / "efe" / "torques.sto")
+    assert "elbow_flexion_moment" in sto and len(sto) == len(mot)
+    figures = workflow_run / "results" / "figures" / "tiny" / "kinematics"
+    assert (figures / "efe_angles.png").stat().st_size > 10_000
+    for log in ("calibrate_s01", "ik_efe", "id_efe"):
+        assert (workflow_run / "logs" / "tiny" / "kinematics" / f"{log}.log").exists()
+
+
+def test_nothing_to_do_after_a_run(workflow_run):
+    assert _planned(workflow_run, {}) == {}
+
+
+def test_filter_change_reruns_dynamics_not_identification(workflow_run):
+    jobs = _planned(workflow_run, {"kinematics": {"filter": {"cutoff_hz": 5.0}}})
+    assert jobs.get("inverse_dynamics") == 1 and "kinematics_summary" in jobs
+    assert not {"synthetic_recording", "calibrate_subject", "inverse_kinematics"} & set(jobs)
+
+
+def test_ik_change_reruns_ik_and_downstream_only(workflow_run):
+    jobs = _planned(workflow_run, {"kinematics": {"ik": {"max_iterations": 50}}})
+    assert {"inverse_kinematics", "inverse_dynamics", "kinematics_summary"} <= set(jobs)
+    assert not {"synthetic_recording", "calibrate_subject"} & set(jobs)
+
+
+def test_report_setting_plans_no_kinematics_job(workflow_run):
+    jobs = _planned(workflow_run, {"report": {"dpi": 80}})
+    assert jobs and set(jobs) <= {"plot_kinematics_task", "plot_kinematics_summary", "all"}
+
+
+def test_recording_change_reruns_everything_downstream(workflow_run):
+    jobs = _planned(workflow_run, {"recordings": {"synthetic": {"noise_mm": 0.5}}})
+    assert jobs.get("synthetic_recording") == 3  # static, functional, efe
+    assert {"calibrate_subject", "inverse_kinematics", "inverse_dynamics"} <= set(jobs)
+
+
+def test_invalid_config_stops_before_any_job(workflow_run):
+    extra = workflow_run / "bad.yaml"
+    extra.write_text(yaml.safe_dump({"kinematics": {"filter": {"cutoff_hz": -1}}}))
+    proc = subprocess.run([*SNAKEMAKE, "-n", "--cores", "1", "--configfile", "tiny.yaml", str(extra)],
+                          cwd=workflow_run, capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "kinematics.filter.cutoff_hz" in proc.stdout + proc.stderr
