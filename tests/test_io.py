@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -112,14 +115,25 @@ def test_read_mot_warns_when_rows_differ_from_nrows(tmp_path):
     assert len(table) == 3
 
 
+OPENSIM_CHECK = """
+import json, sys, opensim
+table = opensim.TimeSeriesTable(sys.argv[1])
+trc = opensim.TimeSeriesTableVec3(sys.argv[2])
+print(json.dumps([table.getNumRows(), list(table.getColumnLabels()), trc.getNumRows()]))
+"""
+
+
 def test_opensim_loads_our_mot_and_trc(tmp_path):
-    opensim = pytest.importorskip("opensim")
+    """In a separate interpreter: OpenSim 4.6's bundled CasADi clashes with the casadi wheel in one process."""
+    if subprocess.run([sys.executable, "-c", "import opensim"], capture_output=True).returncode != 0:
+        pytest.skip("opensim is not installed")
     time, columns = angles()
     write_mot(tmp_path / "ik.mot", time, columns, in_degrees=True)
-    table = opensim.TimeSeriesTable(str(tmp_path / "ik.mot"))
-    assert table.getNumRows() == 30 and list(table.getColumnLabels()) == list(columns)
     write_trc(tmp_path / "m.trc", markers_with_gap())
-    assert opensim.TimeSeriesTableVec3(str(tmp_path / "m.trc")).getNumRows() == 4
+    out = subprocess.run([sys.executable, "-c", OPENSIM_CHECK, str(tmp_path / "ik.mot"), str(tmp_path / "m.trc")],
+                         capture_output=True, text=True, check=True)
+    rows, labels, trc_rows = json.loads(out.stdout.strip().splitlines()[-1])
+    assert rows == 30 and labels == list(columns) and trc_rows == 4
 
 
 def markers_with_gap() -> MarkerData:
