@@ -82,6 +82,32 @@ class SymbolicModel:
         R, p = self.body_pose(body)
         return p + R @ ca.DM(np.asarray(local, float))
 
+    def chain(self, body: str) -> list[str]:
+        """Bodies from the thorax to `body`, inclusive."""
+        parents = {j.child: j.parent for j in self.model.joints}
+        out = [body]
+        while out[-1] != "thorax":
+            out.append(parents[out[-1]])
+        return out[::-1]
+
+    def relative_pose(self, frame: str, body: str):
+        """(R, p) of `body` in the frame of its ancestor `frame`, built only from the joints between them,
+        so that expressions of relative geometry (muscle paths) depend on exactly the coordinates they cross."""
+        path = self.chain(body)
+        if frame not in path:
+            raise ValueError(f"{frame} is not an ancestor of {body}")
+        R, p = ca.SX.eye(3), ca.SX.zeros(3)
+        for child in path[path.index(frame) + 1:]:
+            joint = next(j for j in self.model.joints if j.child == child)
+            p = p + R @ ca.DM(joint.location)
+            for c in joint.coordinates:
+                R = R @ rotation(c.axis, self.q[self.model.coordinate_index(c.name)])
+        return R, p
+
+    def relative_point(self, frame: str, body: str, local) -> ca.SX:
+        R, p = self.relative_pose(frame, body)
+        return p + R @ ca.DM(np.asarray(local, float))
+
     # --- functions -------------------------------------------------------------------------------------
     @cached_property
     def markers(self) -> ca.Function:

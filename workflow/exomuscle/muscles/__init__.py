@@ -1,0 +1,1 @@
+"""Elbow muscles: via-point paths (Appendix C), parameters (Table 3.1), lengths and moment arms."""
