@@ -43,5 +43,13 @@ kinematics:
 dynamics:
   gravity_m_s2: 9.81
 
+muscles:
+  variant: corrected
+  conditional_switch_deg: 2.0
+  validation:
+    variants: [printed, corrected, wrapped]
+    elbow_range_deg: [0, 130]
+    step_deg: 1.0
+
 report:
   dpi: 120

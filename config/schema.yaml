@@ -18,7 +18,7 @@ properties:
     pattern: ^[A-Za-z0-9_-]+$
     default: synthetic
   data_root:
-    description: Folder of the shared real recordings, relative to the working directory; only read when recordings.source is files.
+    description: Folder of the shared data (real recordings, Holzbaur reference models), relative to the working directory; the real-data study reads its recordings there, and the muscle reference is regenerated in OpenSim when the models are there (otherwise the committed curves are used).
     type: string
     minLength: 1
     default: ../shared
@@ -277,6 +277,51 @@ properties:
         minimum: 0
         maximum: 20
         default: 9.81
+
+  # --- muscles -------------------------------------------------------------------------------------------
+  muscles:
+    description: The seven elbow muscles (Table 3.1, Appendix C) and their validation against the Holzbaur model.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      variant:
+        description: Path variant the later stages use - printed (Appendix C as printed), corrected (misprints fixed, BRA's conditional points switched smoothly) or wrapped (corrected plus the elbow cylinder for TRI and BRA).
+        type: string
+        enum: [printed, corrected, wrapped]
+        default: corrected
+      conditional_switch_deg:
+        description: Width in degrees of the logistic blend that switches a conditional via point on or off (smaller is closer to the reference's step, larger is smoother for the solver).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 20
+        default: 2.0
+      validation:
+        description: The length and moment-arm sweep compared with the reference curves (the study's Figures 3.5-3.6, Tables 3.2-3.3).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          variants:
+            description: Path variants to validate, each reported against every reference model.
+            type: array
+            items: {type: string, enum: [printed, corrected, wrapped]}
+            minItems: 1
+            uniqueItems: true
+            default: [printed, corrected, wrapped]
+          elbow_range_deg:
+            description: First and last elbow flexion angle of the sweep in degrees (0 = full extension); the reference covers 0 to 130.
+            type: array
+            items: {type: number, minimum: 0, maximum: 130}
+            minItems: 2
+            maxItems: 2
+            default: [0, 130]
+          step_deg:
+            description: Step of the sweep in degrees; must divide the range into whole steps on the reference's 1-degree grid.
+            type: number
+            minimum: 1
+            maximum: 10
+            default: 1.0
 
   # --- report --------------------------------------------------------------------------------------------
   report:

@@ -8,6 +8,8 @@ DATA_ROOT = Path(config["data_root"])
 REC = f"results/recordings/{STUDY}"
 KIN = f"results/kinematics/{STUDY}"
 FIG = f"results/figures/{STUDY}"
+MUS = "results/muscles"  # the validation of the configured study (its E.FE subject); see muscles.smk
+MUS_FIG = f"{FIG}/muscles"
 ENV = "../../envs/exomuscle.yaml"
 
 
@@ -53,7 +55,9 @@ def task_trial(task):
     if SOURCE == "synthetic":
         return recording(f"{REC}/{task}.trc")
     t = config["recordings"]["files"]["tasks"][task]
-    return recording(DATA_ROOT / t["file"], t.get("window_s"), t.get("units"))
+    # The marker set travels with the trial: its virtual markers are built when the recording is read.
+    markerset = config["recordings"]["files"]["subjects"][t["subject"]]["markerset"]
+    return dict(recording(DATA_ROOT / t["file"], t.get("window_s"), t.get("units")), markerset=markerset)
 
 
 def truth_csv(task):
@@ -70,3 +74,12 @@ def calibration_inputs(wildcards):
 
 def report_figures():
     return [f"{FIG}/kinematics/summary.png"] + expand(f"{FIG}/kinematics/{{task}}_angles.png", task=TASKS)
+
+
+def validation_subject():
+    """The subject whose calibrated model the muscle validation uses: the E.FE subject, else the first."""
+    return task_subject("efe") if "efe" in TASKS else task_subject(TASKS[0])
+
+
+def muscle_outputs():
+    return [f"{MUS}/validation.csv", f"{MUS_FIG}/lengths.png"]

@@ -1,0 +1,9 @@
+"""Rule muscle_validation: results/muscles/validation.csv and the length / moment-arm figures."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.muscles import validate_muscles  # noqa: E402
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params
+validate_muscles(i.model, i.reference, i.provenance, p.muscles, p.report["dpi"], o.validation, o.geometry, o.curves,
+                 o.length_png, o.moment_png)
