@@ -1,10 +1,13 @@
 """Marker-set definitions (resources/markersets/*.yaml): which marker sits on which segment, where."""
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import yaml
 
+from exomuscle.markers import MarkerData, MarkerFileError
 from exomuscle.model.definition import BODIES
 from exomuscle.paths import resource
 
@@ -41,3 +44,52 @@ def markers_on(markerset: dict, segment: str) -> list[str]:
 
 def required_markers(markerset: dict) -> list[str]:
     return [n for n, m in markerset["markers"].items() if m.get("required", True)]
+
+
+def virtual_markers(markerset: dict) -> dict[str, dict]:
+    """The optional `virtual:` section, checked: name -> {mean_of: [markers], offset_m: [x, y, z]}.
+
+    A virtual marker is a point the recordings do not carry but the marker set can construct from markers they
+    do carry: the mean of `mean_of`, plus an optional fixed `offset_m` in the recording's laboratory frame (m).
+    The offset encodes "this segment does not rotate in the laboratory" (e.g. a thorax frame from a single
+    sternum marker when the trunk is held still). Each virtual marker must also be declared under `markers:`
+    (segment, position, landmark, required), so the model, calibration and IK treat it like any other.
+    """
+    section = markerset.get("virtual") or {}
+    name = markerset.get("name", "?")
+    if not isinstance(section, dict):
+        raise ValueError(f"marker set {name}: 'virtual' must map marker names to their construction")
+    out = {}
+    for v, spec in section.items():
+        if v not in markerset["markers"]:
+            raise ValueError(f"marker set {name}: virtual marker {v} is not declared under 'markers'")
+        sources = (spec or {}).get("mean_of")
+        if not isinstance(sources, list) or not sources or not all(isinstance(s, str) for s in sources):
+            raise ValueError(f"marker set {name}: virtual marker {v}: mean_of must be a non-empty list of names")
+        if set(sources) & set(section):
+            raise ValueError(f"marker set {name}: virtual marker {v} is built from other virtual markers {sources}")
+        offset = spec.get("offset_m", [0.0, 0.0, 0.0])
+        if len(offset) != 3 or not all(isinstance(x, (int, float)) for x in offset):
+            raise ValueError(f"marker set {name}: virtual marker {v}: offset_m must be three numbers in metres")
+        out[v] = {"mean_of": list(sources), "offset_m": [float(x) for x in offset]}
+    return out
+
+
+def add_virtual_markers(data: MarkerData, markerset: dict) -> MarkerData:
+    """The recording with the marker set's virtual markers appended (NaN where a source marker is missing)."""
+    virtual = virtual_markers(markerset)
+    if not virtual:
+        return data
+    clash = sorted(set(virtual) & set(data.names))
+    if clash:
+        raise MarkerFileError(f"{data.source}: records {clash}, which marker set {markerset.get('name')} "
+                              "declares virtual; rename one or the other")
+    new = []
+    for v, spec in virtual.items():
+        absent = [s for s in spec["mean_of"] if s not in data.names]
+        if absent:
+            raise MarkerFileError(f"{data.source}: virtual marker {v} of marker set {markerset.get('name')} "
+                                  f"needs {absent}, absent from the recording")
+        xyz = np.stack([data.marker(s) for s in spec["mean_of"]], axis=1).mean(axis=1)  # NaN if any is NaN
+        new.append(xyz + np.asarray(spec["offset_m"]))
+    return replace(data, names=data.names + list(virtual), xyz=np.concatenate([data.xyz, np.stack(new, 1)], 1))

@@ -10,7 +10,7 @@ import pandas as pd
 
 from exomuscle.io import write_mot, write_table_csv, write_trc
 from exomuscle.markers import MarkerData, read_markers
-from exomuscle.markerset import load_markerset
+from exomuscle.markerset import add_virtual_markers, load_markerset
 from exomuscle.model.definition import load_skeleton
 from exomuscle.model.scaling import Subject
 from exomuscle.synthetic import SyntheticSettings, synthesize, synthetic_trial_index_of
@@ -44,9 +44,10 @@ def write_synthetic_trial(trial: str, subject_cfg: dict, synthetic_cfg: dict, ou
     log.info("synthetic %s: %d frames, %d markers", trial, data.time.size, len(data.names))
 
 
-def read_trial(path: str | Path, window_s=None, units: str | None = None) -> MarkerData:
-    """A recording in metres, cut to its configured window."""
+def read_trial(path: str | Path, window_s=None, units: str | None = None,
+               markerset: dict | None = None) -> MarkerData:
+    """A recording in metres, cut to its configured window, with the marker set's virtual markers added."""
     data = read_markers(path, units=units)
     if window_s:
         data = data.window(*window_s)
-    return data
+    return add_virtual_markers(data, markerset) if markerset else data
