@@ -1,7 +1,8 @@
 # Marker set of the default (synthetic) study: 29 skin markers on seven segments, after the protocol the study
 # cites (Laitenberger et al.) and named like the Wu-model set of the public recordings where a landmark is shared.
 # position: marker location in the unscaled Holzbaur bone frame of its segment (m; x anterior, y superior,
-# z lateral); it is scaled with the segment. weight: relative weight in inverse kinematics.
+# z lateral); it is scaled with the segment. Radius and hand markers are placed for the forearm in neutral rotation
+# (pro_sup = 0, thumb forward, palm facing the body), which is the zero of the Holzbaur model. weight: relative weight in inverse kinematics.
 # required: identification stops with an error naming the marker and the file when it is absent.
 # landmark: a palpated bony landmark, which defines its bone frame in the static calibration; the others are
 # technical (skin) markers, placed anywhere on the segment and located by the calibration.
@@ -29,10 +30,10 @@ markers:
   ELB:        {segment: ulna,     position: [-0.025, 0.005, 0.000],   required: true, landmark: true}
   ULNA_PROX:  {segment: ulna,     position: [-0.020, -0.080, 0.010],  required: false, landmark: false}
   ULNA:       {segment: ulna,     position: [0.005, -0.250, 0.020],   required: true, landmark: true}
-  RADIUS:     {segment: radius,   position: [0.0041, -0.2347, 0.0585], required: true, landmark: true}
-  RAD_MID:    {segment: radius,   position: [0.0135, -0.1143, 0.0524], required: false, landmark: false}
-  RAD_DOR:    {segment: radius,   position: [-0.0279, -0.1972, 0.0395], required: false, landmark: false}
-  MET2:       {segment: hand,     position: [-0.012, -0.075, 0.025],  required: true, landmark: true}
-  MET3:       {segment: hand,     position: [-0.015, -0.080, 0.002],  required: false, landmark: true}
-  MET5:       {segment: hand,     position: [-0.010, -0.065, -0.025], required: true, landmark: true}
-  HAND_DOR:   {segment: hand,     position: [-0.020, -0.035, 0.000],  required: false, landmark: false}
+  RADIUS:     {segment: radius,   position: [0.0341, -0.2378, 0.0287], required: true, landmark: true}
+  RAD_MID:    {segment: radius,   position: [0.0404, -0.1198, 0.0029], required: false, landmark: false}
+  RAD_DOR:    {segment: radius,   position: [0.0190, -0.1945, 0.0550], required: false, landmark: false}
+  MET2:       {segment: hand,     position: [0.0172, -0.0748, 0.0224],  required: true, landmark: true}
+  MET3:       {segment: hand,     position: [-0.0062, -0.0770, 0.0258],  required: false, landmark: true}
+  MET5:       {segment: hand,     position: [-0.0315, -0.0601, 0.0184], required: true, landmark: true}
+  HAND_DOR:   {segment: hand,     position: [-0.0036, -0.0318, 0.0246],  required: false, landmark: false}

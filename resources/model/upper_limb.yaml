@@ -17,8 +17,10 @@
 #  - The glenohumeral joint uses a flexion (z) / abduction (-x) / axial rotation (y) sequence instead of MoBL's
 #    Y-X-Y globe angles, whose gimbal lock at zero elevation (the arm at the side, the whole of E.FE) makes
 #    identification ill-posed.
-#  - The wrist is two rotations (flexion about z, deviation about x of the radius frame) at MoBL's radiocarpal
-#    centre; MoBL's proximal-row splines are not reproduced (no muscle of the study crosses the wrist).
+#  - The wrist is two rotations at MoBL's radiocarpal centre: flexion about x, then ulnar deviation about -z of the
+#    radius frame. pro_sup = 0 is the neutral forearm (thumb forward, palm facing the body), as in MoBL, so the
+#    palm faces -z and flexion turns the hand about the anterior axis. MoBL's proximal-row splines are not
+#    reproduced (no muscle of the study crosses the wrist).
 provenance:
   source: MoBL_ARMS_module6_7_CMC.osim (Holzbaur-derived MoBL-ARMS, OpenSim 3 format)
   sha256: 93f499195ada9807a1dbe2dfcee409bab9b299004fe6beca565ea4fc4656a7c2
@@ -68,8 +70,8 @@ joints:
     child: hand
     location: [0.018, -0.242, 0.025]
     coordinates:
-      - {name: wrist_flexion,   axis: [0.0, 0.0, 1.0], range_deg: [-70, 80], neutral_deg: 0.0}
-      - {name: wrist_deviation, axis: [1.0, 0.0, 0.0], range_deg: [-25, 40], neutral_deg: 0.0}
+      - {name: wrist_flexion,   axis: [1.0, 0.0, 0.0],  range_deg: [-70, 80], neutral_deg: 0.0}
+      - {name: wrist_deviation, axis: [0.0, 0.0, -1.0], range_deg: [-25, 40], neutral_deg: 0.0}
 
 # Segment endpoints used for scaling and for the anthropometric table (de Leva 1996 endpoints):
 # each length is the distance between two points given in the named frames.

@@ -138,10 +138,12 @@ def calibrate(static_lab: MarkerData, subject: Subject, markerset: dict, setting
         Rf, pf = thorax_poses(geometry, functional_lab)
         functional = to_thorax_frame(functional_lab, Rf, pf)
         model_now = fit.model(_log_ratio(scales_fit, scales) if fit_scales else np.zeros(4))
-        report["score"] = _score_report(model_now, functional, static, q_static)
+        report["score"] = _identified(_score_report, settings.glenohumeral_centre == "score", model_now,
+                                      functional, static, q_static)
         if settings.glenohumeral_centre == "score":
             overrides["glenohumeral"] = {"location": report["score"]["centre_scapula_m"]}
-        report["sara"] = _sara_report(model_now, functional, static, q_static)
+        report["sara"] = _identified(_sara_report, settings.elbow_axis == "sara", model_now, functional, static,
+                                     q_static)
         if settings.elbow_axis == "sara":
             overrides["elbow"] = {"axis": report["sara"]["axis_humerus"],
                                   "location": report["sara"]["centre_on_axis_humerus_m"]}
@@ -161,6 +163,21 @@ def calibrate(static_lab: MarkerData, subject: Subject, markerset: dict, setting
     return model, report
 
 
+class NotIdentifiable(ValueError):
+    """A functional method lacks the markers it needs in this marker set."""
+
+
+def _identified(method, required: bool, *args) -> dict:
+    """Run SCoRE or SARA; when the marker set cannot support it, stop only if the settings rely on it."""
+    try:
+        return {"identified": True, **method(*args)}
+    except NotIdentifiable as err:
+        if required:
+            raise
+        log.warning("%s", err)
+        return {"identified": False, "reason": str(err)}
+
+
 def _log_ratio(scales, base):
     return np.log([scales[g] / base[g] for g in FITTED_GROUPS])
 
@@ -176,7 +193,7 @@ def relocate(model: Model, q: np.ndarray, target: np.ndarray) -> Model:
     return model.replace_marker_positions(moved)
 
 
-def _present(names, data, minimum=3):
+def _present(names, data):
     return [n for n in names if n in data.names and np.isfinite(data.marker(n)).all(axis=1).mean() > 0.5]
 
 
@@ -184,7 +201,7 @@ def _score_report(model: Model, functional: MarkerData, static: MarkerData, q_st
     scap = _present([n for n, m in model.markers.items() if m.body == "scapula"], functional)
     hum = _present([n for n, m in model.markers.items() if m.body == "humerus"], functional)
     if len(scap) < 3 or len(hum) < 3:
-        raise ValueError(f"{functional.source}: SCoRE needs 3 scapula and 3 humerus markers, has {scap}, {hum}")
+        raise NotIdentifiable(f"{functional.source}: SCoRE needs 3 scapula and 3 humerus markers, has {scap}, {hum}")
     Rp, pp, local_p = _cluster(functional, scap)
     Rc, pc, _ = _cluster(functional, hum)
     res = score(Rp, pp, Rc, pc)
@@ -203,7 +220,7 @@ def _sara_report(model: Model, functional: MarkerData, static: MarkerData, q_sta
     hum = _present([n for n, m in model.markers.items() if m.body == "humerus"], functional)
     uln = _present([n for n, m in model.markers.items() if m.body == "ulna"], functional)
     if len(hum) < 3 or len(uln) < 3:
-        raise ValueError(f"{functional.source}: SARA needs 3 humerus and 3 ulna markers, has {hum}, {uln}")
+        raise NotIdentifiable(f"{functional.source}: SARA needs 3 humerus and 3 ulna markers, has {hum}, {uln}")
     Rp, pp, local_p = _cluster(functional, hum)
     Rc, pc, _ = _cluster(functional, uln)
     res = sara(Rp, pp, Rc, pc)

@@ -7,6 +7,7 @@ rule calibrate_subject:
     output:
         model=f"{KIN}/calibration/{{subject}}/model.json",
         report=f"{KIN}/calibration/{{subject}}/calibration.json",
+        functional=f"{KIN}/calibration/{{subject}}/functional_joints.csv",
     params:
         subject=lambda w: subject_params(w.subject),
         trials=lambda w: calibration_trials(w.subject),

@@ -7,6 +7,7 @@ rule muscle_validation:
         model=f"{KIN}/calibration/{validation_subject()}/model.json",
         reference=f"{MUSCLE_REF}/reference_curves.csv",
         provenance=f"{MUSCLE_REF}/reference_curves.provenance.json",
+        resources=MUSCLE_RESOURCES,
     output:
         validation=f"{MUS}/validation.csv",
         geometry=f"{MUS}/validation_unscaled.csv",

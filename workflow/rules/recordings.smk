@@ -5,6 +5,9 @@ SYNTHETIC_TRIALS = ["static", "functional"] + TASKS
 if SOURCE == "synthetic":
 
     rule synthetic_recording:
+        input:
+            MODEL_RESOURCES,
+            markerset_file(config["recordings"]["synthetic"]["markerset"]),
         output:
             trc=f"{REC}/{{trial}}.trc",
             truth_mot=f"{REC}/{{trial}}_truth.mot",

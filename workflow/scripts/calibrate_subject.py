@@ -6,4 +6,4 @@ from exomuscle.stages.kinematics import calibrate_subject  # noqa: E402
 
 p = snakemake.params
 calibrate_subject(p.trials["static"], p.trials["functional"], p.subject, p.subject["markerset"], p.calibration,
-                  p.max_gap_frames, snakemake.output.model, snakemake.output.report)
+                  p.max_gap_frames, snakemake.output.model, snakemake.output.report, snakemake.output.functional)

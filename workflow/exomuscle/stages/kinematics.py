@@ -29,31 +29,60 @@ def _prepared(data: MarkerData, required: list[str], max_gap_frames: int) -> tup
 
 
 def calibrate_subject(static: dict, functional: dict | None, subject_cfg: dict, markerset_name: str,
-                      calibration_cfg: dict, max_gap_frames: int, out_model: str, out_report: str) -> None:
+                      calibration_cfg: dict, max_gap_frames: int, out_model: str, out_report: str,
+                      out_functional: str | None = None) -> None:
     """static/functional: {"path": ..., "window_s": ..., "units": ...} of the subject's calibration trials."""
     markerset = load_markerset(markerset_name)
     required = required_markers(markerset)
-    static_data, static_gaps = _prepared(read_trial(static["path"], static.get("window_s"), static.get("units")),
-                                         required, max_gap_frames)
+    static_data, static_gaps = _prepared(read_trial(static["path"], static.get("window_s"), static.get("units"),
+                                                    markerset), required, max_gap_frames)
     functional_data = None
     if functional:
         functional_data, _ = _prepared(read_trial(functional["path"], functional.get("window_s"),
-                                                  functional.get("units")), [], max_gap_frames)
+                                                  functional.get("units"), markerset), [], max_gap_frames)
     settings = CalibrationSettings.from_config(calibration_cfg)
     model, report = calibrate(static_data, Subject.from_config(subject_cfg), markerset, settings, functional_data)
     report["static_gaps"] = static_gaps.to_dict(orient="records")
     model.to_json(out_model)
     Path(out_report).write_text(json.dumps(report, indent=1, default=float))
+    if out_functional:
+        write_table_csv(out_functional, functional_joints_table(subject_cfg.get("id"), report))
     log.info("calibrated %s: scales %s", subject_cfg.get("id"), report["group_scales"])
+
+
+def functional_joints_table(subject: str, report: dict) -> pd.DataFrame:
+    """SCoRE centre and SARA axis against the Holzbaur model's (distance in mm, angle in degrees)."""
+    rows = []
+    score, sara = report.get("score", {}), report.get("sara", {})
+    if score.get("identified"):
+        rows.append({"subject": subject, "method": "SCoRE", "quantity": "glenohumeral centre vs Holzbaur",
+                     "value": score["distance_to_model_mm"], "unit": "mm", "residual_mm": score["rms_residual_mm"],
+                     "used": report["settings"]["glenohumeral_centre"] == "score"})
+    if sara.get("identified"):
+        rows.append({"subject": subject, "method": "SARA", "quantity": "elbow axis angle vs Holzbaur",
+                     "value": sara["angle_to_model_deg"], "unit": "deg", "residual_mm": sara["rms_residual_mm"],
+                     "used": report["settings"]["elbow_axis"] == "sara"})
+        rows.append({"subject": subject, "method": "SARA", "quantity": "Holzbaur elbow centre to SARA axis",
+                     "value": sara["model_centre_distance_to_axis_mm"], "unit": "mm",
+                     "residual_mm": sara["rms_residual_mm"], "used": report["settings"]["elbow_axis"] == "sara"})
+    for method, r in (("SCoRE", score), ("SARA", sara)):
+        if r and not r.get("identified"):
+            rows.append({"subject": subject, "method": method, "quantity": "not identifiable", "value": None,
+                         "unit": "", "residual_mm": None, "used": False})
+    return pd.DataFrame(rows, columns=["subject", "method", "quantity", "value", "unit", "residual_mm", "used"])
 
 
 def identify_trial(trial: dict, model_path: str, ik_cfg: dict, out_q_raw: str, out_residuals: str,
                    out_thorax: str, out_gaps: str, label: str = "") -> None:
-    """Inverse kinematics of one task recording with the subject's calibrated model."""
+    """Inverse kinematics of one task recording with the subject's calibrated model.
+
+    trial["markerset"] (optional) names the marker set whose virtual markers the recording needs.
+    """
     model = Model.from_json(model_path)
     required = [n for n, m in model.markers.items() if m.required]
-    data, gaps = _prepared(read_trial(trial["path"], trial.get("window_s"), trial.get("units")), required,
-                           ik_cfg["max_gap_frames"])
+    markerset = load_markerset(trial["markerset"]) if trial.get("markerset") else None
+    data, gaps = _prepared(read_trial(trial["path"], trial.get("window_s"), trial.get("units"), markerset),
+                           required, ik_cfg["max_gap_frames"])
     write_table_csv(out_gaps, gaps)
     R, p = thorax_poses(model, data)
     if np.isnan(R).any():
