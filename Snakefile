@@ -13,12 +13,38 @@ include: "workflow/rules/recordings.smk"
 include: "workflow/rules/kinematics.smk"
 include: "workflow/rules/muscles_reference.smk"
 include: "workflow/rules/muscles.smk"
+include: "workflow/rules/ocp.smk"
 include: "workflow/rules/report.smk"
+
+
+if SOURCE == "files":
+
+    include: "workflow/rules/reference.smk"
 
 
 rule all:
     input:
         kinematics_outputs(),
         muscle_outputs(),
+        ocp_outputs(),
         report_figures(),
+        reference_outputs(),
     default_target: True
+
+
+# One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`.
+rule kinematics:
+    input:
+        kinematics_outputs(),
+        report_figures(),
+        reference_outputs(),
+
+
+rule muscles:
+    input:
+        muscle_outputs(),
+
+
+rule ocp:
+    input:
+        ocp_outputs(),

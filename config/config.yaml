@@ -51,5 +51,28 @@ muscles:
     elbow_range_deg: [0, 130]
     step_deg: 1.0
 
+ocp:
+  n_intervals: 50
+  degree: 3
+  points_per_job: 4
+  beta_elbow: 1000.0
+  wen:
+    epsilon: 1.0e+12
+    torque: inverse_dynamics
+  bounds:
+    velocity_rad_s: 20.0
+    torque_nm: 500.0
+  ipopt:
+    tol: 1.0e-6
+    max_iter: 3000
+    mumps_scaling: 0
+    mumps_pivot_order: 0
+  study_weights:
+    task: efe
+    aom: {p_T: 6.3e+3, p_Q: 1.6e-5, p_Mu: 0.0}
+    amm-cr: {p_T: 7.3e+3, p_Q: 1.5e-5, p_Mu: 8.9e-9}
+    amm-fo: {p_T: 7.8e+3, p_Q: 4.1e-5, p_Mu: 8.0e-4}
+    amm-wen: {p_T: 6.8e+3, p_Q: 3.4e-5, p_Mu: 9.9e-9}
+
 report:
   dpi: 120

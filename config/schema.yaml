@@ -323,6 +323,146 @@ properties:
             maximum: 10
             default: 1.0
 
+  # --- ocp -----------------------------------------------------------------------------------------------
+  ocp:
+    description: The optimal control problem of muscle-force quantification (Eq. 4.1-4.9), solved per design point.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_intervals:
+        description: Number of collocation intervals over the trial.
+        type: integer
+        minimum: 2
+        maximum: 400
+        default: 50
+      degree:
+        description: Degree of the Radau collocation polynomials (collocation points per interval).
+        type: integer
+        minimum: 1
+        maximum: 9
+        default: 3
+      points_per_job:
+        description: Design points one Snakemake job solves with one NLP build (1 for the widest fan-out on a cluster, more to amortise the build on one machine).
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 4
+      beta_elbow:
+        description: Factor beta on the squared elbow-flexion torque when muscles are present (Eq. 4.5), so that the muscles rather than the joint produce it.
+        type: number
+        minimum: 1
+        maximum: 1.0e+9
+        default: 1000.0
+      wen:
+        description: Wen cost (Eq. 4.9) settings.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          epsilon:
+            description: Smoothing of the cube root, s*(s^2+epsilon^2)^(-1/3), in the units of the sum of cubes ((N/m^2)^3); the real cube root has infinite slope at 0. The default (1e4 N/m^2)^3 smooths only where the net muscle stress is below 0.1 N/cm^2.
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0e+12
+          torque:
+            description: Elbow torque in the co-contraction factor x_s = 6.67 Q_E + 7.57 - inverse_dynamics (the identified net torque, a fixed input) or control (the residual torque Q_H of the problem).
+            type: string
+            enum: [inverse_dynamics, control]
+            default: inverse_dynamics
+      bounds:
+        description: Box bounds of the problem beyond the joint limits and 0 <= F_M <= F_max.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          velocity_rad_s:
+            description: Bound on every joint velocity in radians per second.
+            type: number
+            exclusiveMinimum: 0
+            default: 20.0
+          torque_nm:
+            description: Bound on every joint torque Q_H in newton metres.
+            type: number
+            exclusiveMinimum: 0
+            default: 500.0
+      ipopt:
+        description: IPOPT options for every solve (the print level stays 0, MUMPS single-threaded).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          tol:
+            description: IPOPT's convergence tolerance (scaled NLP error).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1.0e-2
+            default: 1.0e-6
+          max_iter:
+            description: Iteration limit; a solve stopped by it is kept and flagged success false.
+            type: integer
+            minimum: 1
+            maximum: 100000
+            default: 3000
+          mumps_scaling:
+            description: MUMPS scaling strategy (IPOPT option; 0 = none, 77 = automatic).
+            type: integer
+            default: 0
+          mumps_pivot_order:
+            description: MUMPS pivot ordering (IPOPT option; 0 = AMD, 7 = automatic).
+            type: integer
+            default: 0
+      study_weights:
+        description: The study's optimal weights (Table 4.13), solved first for the task named here with each model and cost.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          task:
+            description: Task of the first solves (the study calibrates on E.FE).
+            $ref: "#/$defs/task"
+            default: efe
+          aom:
+            description: Weights of the arm-only model.
+            default: {p_T: 6.3e+3, p_Q: 1.6e-5, p_Mu: 0.0}
+            type: object
+            additionalProperties: false
+            required: [p_T, p_Q, p_Mu]
+            properties:
+              p_T: {description: Weight of the squared tracking error of q (Eq. 4.4)., type: number, minimum: 0}
+              p_Q: {description: Weight of the squared joint torques (Eq. 4.5)., type: number, minimum: 0}
+              p_Mu: {description: Weight of the muscle cost (Eq. 4.6); 0 for the arm-only model., type: number, minimum: 0}
+          amm-cr:
+            description: Weights of the arm-and-muscles model with the Crowninshield cost.
+            default: {p_T: 7.3e+3, p_Q: 1.5e-5, p_Mu: 8.9e-9}
+            type: object
+            additionalProperties: false
+            required: [p_T, p_Q, p_Mu]
+            properties:
+              p_T: {description: Weight of the squared tracking error of q (Eq. 4.4)., type: number, minimum: 0}
+              p_Q: {description: Weight of the squared joint torques (Eq. 4.5)., type: number, minimum: 0}
+              p_Mu: {description: Weight of the muscle cost (Eq. 4.6); 0 for the arm-only model., type: number, minimum: 0}
+          amm-fo:
+            description: Weights of the arm-and-muscles model with the Forster cost.
+            default: {p_T: 7.8e+3, p_Q: 4.1e-5, p_Mu: 8.0e-4}
+            type: object
+            additionalProperties: false
+            required: [p_T, p_Q, p_Mu]
+            properties:
+              p_T: {description: Weight of the squared tracking error of q (Eq. 4.4)., type: number, minimum: 0}
+              p_Q: {description: Weight of the squared joint torques (Eq. 4.5)., type: number, minimum: 0}
+              p_Mu: {description: Weight of the muscle cost (Eq. 4.6); 0 for the arm-only model., type: number, minimum: 0}
+          amm-wen:
+            description: Weights of the arm-and-muscles model with the Wen cost.
+            default: {p_T: 6.8e+3, p_Q: 3.4e-5, p_Mu: 9.9e-9}
+            type: object
+            additionalProperties: false
+            required: [p_T, p_Q, p_Mu]
+            properties:
+              p_T: {description: Weight of the squared tracking error of q (Eq. 4.4)., type: number, minimum: 0}
+              p_Q: {description: Weight of the squared joint torques (Eq. 4.5)., type: number, minimum: 0}
+              p_Mu: {description: Weight of the muscle cost (Eq. 4.6); 0 for the arm-only model., type: number, minimum: 0}
+
   # --- report --------------------------------------------------------------------------------------------
   report:
     description: Figures and the Snakemake report.

@@ -3,6 +3,7 @@
 One real run of the kinematics stage (E.FE only) in a copy of the workflow, then dry runs with one setting
 changed at a time: only the jobs that read that setting, and their downstream jobs, are planned.
 """
+import json
 import re
 import shutil
 import subprocess
@@ -18,6 +19,7 @@ from exomuscle.io import read_mot
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 pytestmark = pytest.mark.slow
+TARGETS = ("kinematics", "muscles")  # the optimal control stage has tests of its own
 
 
 def _snakemake(workdir: Path, *args: str) -> str:
@@ -31,7 +33,7 @@ def _planned(workdir: Path, override: dict) -> dict[str, int]:
     """Jobs a dry run plans (rule -> count) with `override` merged over the tiny config."""
     extra = workdir / "override.yaml"
     extra.write_text(yaml.safe_dump(override))
-    out = _snakemake(workdir, "-n", "--configfile", "tiny.yaml", str(extra))
+    out = _snakemake(workdir, *TARGETS, "-n", "--configfile", "tiny.yaml", str(extra))
     stats = re.search(r"Job stats:\n(.*?)\ntotal", out, re.S)
     if stats is None:
         return {}
@@ -46,7 +48,7 @@ def workflow_run(tmp_path_factory) -> Path:
         src = REPO / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
     (work / "tiny.yaml").write_text(yaml.safe_dump({"study": "tiny", "tasks": ["efe"]}))
-    _snakemake(work, "--configfile", "tiny.yaml")
+    _snakemake(work, *TARGETS, "--configfile", "tiny.yaml")  # --configfile takes every value after it
     return work
 
 
@@ -90,7 +92,8 @@ def test_ik_change_reruns_ik_and_downstream_only(workflow_run):
 
 def test_report_setting_plans_no_kinematics_job(workflow_run):
     jobs = _planned(workflow_run, {"report": {"dpi": 80}})
-    assert jobs and set(jobs) <= {"plot_kinematics_task", "plot_kinematics_summary", "muscle_validation", "all"}
+    assert jobs and set(jobs) <= {"plot_kinematics_task", "plot_kinematics_summary", "muscle_validation", "kinematics",
+                                  "muscles"}
 
 
 def test_recording_change_reruns_everything_downstream(workflow_run):
@@ -106,3 +109,32 @@ def test_invalid_config_stops_before_any_job(workflow_run):
                           cwd=workflow_run, capture_output=True, text=True)
     assert proc.returncode != 0
     assert "kinematics.filter.cutoff_hz" in proc.stdout + proc.stderr
+
+
+def test_cli_solves_one_point(workflow_run):
+    """`exomuscle solve` on the tiny study's kinematics writes the outputs and stats of one solve."""
+    (workflow_run / "coarse.yaml").write_text(yaml.safe_dump({"ocp": {"n_intervals": 8}}))
+    out = workflow_run / "one_solve"
+    script = Path(sys.executable).parent / "exomuscle"
+    command = [str(script)] if script.exists() else [sys.executable, "-m", "exomuscle.cli"]
+    proc = subprocess.run([*command, "solve", "--study", "tiny", "--task", "efe", "--model", "amm", "--cost", "cr",
+                           "--pT", "7.3e3", "--pQ", "1.5e-5", "--pMu", "8.9e-9", "--out", str(out),
+                           "--configfile", "tiny.yaml", "--configfile", "coarse.yaml"],
+                          cwd=workflow_run, capture_output=True, text=True)
+    assert proc.returncode in (0, 3), proc.stderr[-2000:]
+    stats = json.loads((out / "stats.json").read_text())
+    assert stats["success"] == (proc.returncode == 0)
+    assert stats["n_intervals"] == 8 and stats["weights"]["p_Mu"] == pytest.approx(8.9e-9)
+    for key in ("status", "iter", "wall_s", "rmse_traj_mm", "rrmse_q_pct", "rrms_fm_pct", "objective"):
+        assert key in stats
+    assert set(stats["rrms_fm_pct"]) == {"BIClong", "BICshort", "BRA", "BRD", "TRIlong", "TRIlat", "TRImed"}
+    controls = pd.read_csv(out / "controls.csv")
+    assert len(controls) == 8 and (controls["BRA"] >= -1e-9).all()
+    assert read_mot(out / "states.sto")[0].shape[0] > 8
+
+
+def test_cli_reports_missing_kinematics(workflow_run):
+    proc = subprocess.run([sys.executable, "-m", "exomuscle.cli", "solve", "--study", "nosuchstudy", "--task", "efe",
+                           "--model", "aom", "--pT", "1", "--pQ", "1", "--out", "x"], cwd=workflow_run,
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "nosuchstudy" in proc.stderr and "kinematics" in proc.stderr

@@ -66,6 +66,11 @@ def load_config(path: str | Path, overrides: dict | None = None) -> dict:
     return validate(_merge(config, overrides or {}))
 
 
+def deep_merge(base: dict, override: Mapping) -> dict:
+    """`override` merged into a copy of `base`, nested mappings key by key (as Snakemake merges configfiles)."""
+    return _merge(base, override)
+
+
 def section(config: dict, *keys: str) -> Any:
     """A deep copy of config[k1][k2]..., so a rule's params cannot alter the shared config."""
     node: Any = config

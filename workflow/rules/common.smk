@@ -1,6 +1,8 @@
 # Shared definitions: the study's subjects, trials and where their recordings come from.
 from pathlib import Path
 
+from exomuscle import study
+
 STUDY = config["study"]
 SOURCE = config["recordings"]["source"]
 TASKS = list(config["tasks"])
@@ -10,7 +12,13 @@ KIN = f"results/kinematics/{STUDY}"
 FIG = f"results/figures/{STUDY}"
 MUS = "results/muscles"  # the validation of the configured study (its E.FE subject); see muscles.smk
 MUS_FIG = f"{FIG}/muscles"
+OCP_DIR = f"results/ocp/{STUDY}"
+OCP_VARIANTS = ("aom", "amm-cr", "amm-fo", "amm-wen")
+STUDY_TASK = config["ocp"]["study_weights"]["task"]
 ENV = "../../envs/exomuscle.yaml"
+# Committed inputs that change results: declared as inputs so that editing one reruns what reads it.
+MODEL_RESOURCES = ["resources/model/upper_limb.yaml", "resources/anthropometry/de_leva_1996.csv"]
+MUSCLE_RESOURCES = sorted(str(p) for p in Path("resources/muscles").glob("*.csv"))
 
 
 def subjects():
@@ -23,9 +31,7 @@ def subjects():
 
 
 def task_subject(task):
-    if SOURCE == "synthetic":
-        return config["subject"]["id"]
-    return config["recordings"]["files"]["tasks"][task]["subject"]
+    return study.task_subject(config, task)
 
 
 def subject_params(subject):
@@ -69,7 +75,13 @@ def kinematics_outputs():
 
 
 def calibration_inputs(wildcards):
-    return [t["path"] for t in calibration_trials(wildcards.subject).values() if t]
+    """The subject's calibration trials, and the committed definitions calibration reads (edits rerun it)."""
+    trials = [t["path"] for t in calibration_trials(wildcards.subject).values() if t]
+    return trials + MODEL_RESOURCES + [markerset_file(subjects()[wildcards.subject]["markerset"])]
+
+
+def markerset_file(name):
+    return f"resources/markersets/{name}.yaml"
 
 
 def report_figures():
@@ -83,3 +95,45 @@ def validation_subject():
 
 def muscle_outputs():
     return [f"{MUS}/validation.csv", f"{MUS_FIG}/lengths.png"]
+
+
+def reference_tasks():
+    """Task -> its published reference angles ({file, format}), for the tasks that have one (real data only)."""
+    if SOURCE == "synthetic":
+        return {}
+    files = config["recordings"]["files"]["tasks"]
+    return {t: files[t]["reference"] for t in TASKS if "reference" in files[t]}
+
+
+def reference_outputs():
+    """The comparison table and its figure, requested by the default target (nothing without references)."""
+    if not reference_tasks():
+        return []
+    return [f"{KIN}/reference_comparison.csv", f"{FIG}/kinematics/reference_elbow_flexion.png"]
+
+
+def ocp_task_inputs(task):
+    """The identified motion and model the OCP of `task` reads."""
+    return {"kinematics": f"{KIN}/{task}/kinematics.csv", "torques": f"{KIN}/{task}/torques.csv",
+            "thorax": f"{KIN}/{task}/thorax_pose.csv", "model": f"{KIN}/calibration/{task_subject(task)}/model.json"}
+
+
+def ocp_solver_params():
+    """What a solve depends on: the OCP settings except the weights and the batching."""
+    return {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
+
+
+def design_points(wildcards):
+    """Number of points of a design; the study-weights design has one."""
+    if wildcards.design == "study_weights":
+        return 1
+    raise ValueError(f"unknown design {wildcards.design!r}")
+
+
+def ocp_batches(wildcards):
+    n = -(-design_points(wildcards) // config["ocp"]["points_per_job"])
+    return [f"{OCP_DIR}/{wildcards.task}/{wildcards.variant}/{wildcards.design}/batch_{b}" for b in range(n)]
+
+
+def ocp_outputs():
+    return [f"{OCP_DIR}/study_weights_vs_thesis.csv"]

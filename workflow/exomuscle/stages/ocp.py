@@ -1,0 +1,174 @@
+"""OCP stage: solve the points of a design table in batches (one NLP build per batch), gather responses."""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from exomuscle.io import write_table_csv
+from exomuscle.model.definition import Model
+from exomuscle.model.symbolic import SymbolicModel
+from exomuscle.muscles.definition import MUSCLES, load_parameters
+from exomuscle.muscles.geometry import MuscleGeometry
+from exomuscle.ocp import figures
+from exomuscle.ocp.problem import OCP, OCPSettings, TaskData
+from exomuscle.ocp.results import write_solve
+from exomuscle.paths import resource
+
+log = logging.getLogger(__name__)
+OCP_VARIANTS = ("aom", "amm-cr", "amm-fo", "amm-wen")
+DESIGN_COLUMNS = ["point_id", "p_T", "p_Q", "p_Mu"]
+RESPONSE_COLUMNS = ["point_id", "p_T", "p_Q", "p_Mu", "status", "success", "iter", "wall_s", "rmse_traj_mm",
+                    "rrmse_q_pct", "T", "Q", "Mu", "objective"]
+
+
+def parse_variant(variant: str) -> tuple[str, str]:
+    """'aom' -> ('aom', 'cr' placeholder unused), 'amm-fo' -> ('amm', 'fo')."""
+    if variant not in OCP_VARIANTS:
+        raise ValueError(f"OCP variant {variant!r} is not one of {OCP_VARIANTS}")
+    model, _, cost = variant.partition("-")
+    return model, cost or "cr"
+
+
+def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSettings:
+    model, cost = parse_variant(variant)
+    return OCPSettings(model=model, cost=cost, n_intervals=solver_cfg["n_intervals"], degree=solver_cfg["degree"],
+                       beta_elbow=solver_cfg["beta_elbow"], wen_epsilon=solver_cfg["wen"]["epsilon"],
+                       wen_torque=solver_cfg["wen"]["torque"], muscle_variant=muscles_cfg["variant"],
+                       conditional_switch_deg=muscles_cfg["conditional_switch_deg"],
+                       velocity_bound=solver_cfg["bounds"]["velocity_rad_s"],
+                       torque_bound=solver_cfg["bounds"]["torque_nm"], ipopt=dict(solver_cfg["ipopt"]))
+
+
+def build(inputs: dict, variant: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
+          gravity_m_s2: float) -> OCP:
+    model = Model.from_json(inputs["model"])
+    data = TaskData.from_files(inputs["kinematics"], inputs["torques"], inputs["thorax"], model.coordinate_names,
+                               lab_up_axis, gravity_m_s2)
+    return OCP(model, data, solver_settings(variant, solver_cfg, muscles_cfg))
+
+
+def read_design(path: str | Path) -> pd.DataFrame:
+    design = pd.read_csv(path)
+    missing = set(DESIGN_COLUMNS) - set(design.columns)
+    if missing:
+        raise ValueError(f"{path}: design table lacks columns {sorted(missing)}")
+    if design["point_id"].duplicated().any():
+        raise ValueError(f"{path}: duplicate point_id {design.loc[design['point_id'].duplicated(), 'point_id'].tolist()}")
+    return design
+
+
+def batch_rows(design: pd.DataFrame, batch: int, points_per_job: int) -> pd.DataFrame:
+    rows = design.iloc[batch * points_per_job:(batch + 1) * points_per_job]
+    if rows.empty:
+        raise ValueError(f"batch {batch} is empty: the design has {len(design)} points, {points_per_job} per job")
+    return rows
+
+
+def n_batches(n_points: int, points_per_job: int) -> int:
+    return -(-n_points // points_per_job)
+
+
+def point_dir(batch_dir: str | Path, point_id) -> Path:
+    return Path(batch_dir) / f"point_{point_id}"
+
+
+def solve_batch(design_csv: str, batch: int, points_per_job: int, inputs: dict, variant: str, solver_cfg: dict,
+                muscles_cfg: dict, lab_up_axis: str, gravity_m_s2: float, task: str, out_dir: str) -> pd.DataFrame:
+    """Solve every point of one batch with a single NLP build; failures are kept with their status."""
+    rows = batch_rows(read_design(design_csv), batch, points_per_job)
+    ocp = build(inputs, variant, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2)
+    records = []
+    for k, r in enumerate(rows.itertuples()):
+        sol = ocp.solve(r.p_T, r.p_Q, r.p_Mu)
+        rec = write_solve(ocp, sol, point_dir(out_dir, r.point_id), task, {"point_id": r.point_id,
+                                                                           "variant": variant})
+        records.append(response_row(rec))
+        log.info("%s %s point %s (%d/%d): %s, %d iterations, %.2f s, RMSE_traj %.3f mm", task, variant, r.point_id,
+                 k + 1, len(rows), rec["status"], rec["iter"], rec["wall_s"], rec["rmse_traj_mm"])
+        if not rec["success"]:
+            log.warning("point %s did not converge (%s): kept and flagged", r.point_id, rec["status"])
+    table = pd.DataFrame(records, columns=RESPONSE_COLUMNS)
+    write_table_csv(Path(out_dir) / "responses.csv", table)
+    return table
+
+
+def response_row(stats: dict) -> dict:
+    w, o = stats["weights"], stats["objective"]
+    return {"point_id": stats["point_id"], "p_T": w["p_T"], "p_Q": w["p_Q"], "p_Mu": w["p_Mu"],
+            "status": stats["status"], "success": stats["success"], "iter": stats["iter"], "wall_s": stats["wall_s"],
+            "rmse_traj_mm": stats["rmse_traj_mm"], "rrmse_q_pct": stats["rrmse_q_pct"], "T": o["T"], "Q": o["Q"],
+            "Mu": o["Mu"], "objective": o["total"]}
+
+
+def gather(batch_dirs: list[str], out_csv: str) -> pd.DataFrame:
+    table = pd.concat([pd.read_csv(Path(d) / "responses.csv") for d in batch_dirs], ignore_index=True)
+    write_table_csv(out_csv, table)
+    return table
+
+
+def study_design(weights: dict, out_csv: str) -> None:
+    write_table_csv(out_csv, pd.DataFrame([{"point_id": 0, **{k: float(weights[k]) for k in ("p_T", "p_Q", "p_Mu")}}]))
+
+
+def compare_with_thesis(responses: dict[str, str], out_csv: str) -> pd.DataFrame:
+    """Our responses at the study's weights beside its Tables 4.4 and 4.12."""
+    thesis = pd.read_csv(resource("ocp", "thesis_responses.csv")).set_index("variant")
+    rows = []
+    for variant, path in responses.items():
+        ours = pd.read_csv(path).iloc[0]
+        t = thesis.loc[variant]
+        rows.append({"variant": variant, "status": ours["status"], "success": ours["success"],
+                     "rmse_traj_mm": ours["rmse_traj_mm"], "thesis_rmse_traj_mm": t["rmse_traj_mm"],
+                     "iter": ours["iter"], "thesis_iter": t["iter"], "rrmse_q_pct": ours["rrmse_q_pct"],
+                     "thesis_rrmse_q_pct": t["rrmse_q_pct"], "wall_s": ours["wall_s"], "thesis_table": t["table"]})
+    df = pd.DataFrame(rows)
+    write_table_csv(out_csv, df)
+    return df
+
+
+def load_stats(batch_dir: str | Path, point_id) -> dict:
+    return json.loads((point_dir(batch_dir, point_id) / "stats.json").read_text())
+
+
+
+
+
+def study_weights_figures(model_json: str, kinematics_csv: str, torques_csv: str, point_dirs: dict[str, str],
+                          muscles_cfg: dict, out_wrist: str, out_forces: str, dpi: int) -> None:
+    """Figures 4.6 and 4.10 for the solves at the study's weights (point_dirs: variant -> solve folder)."""
+    model = Model.from_json(model_json)
+    sym = SymbolicModel(model)
+    names = model.coordinate_names
+    wrist = sym.point_function("radius", model.joint("radiocarpal").location, "wrist")
+    geometry = MuscleGeometry(sym, muscles_cfg["variant"], muscles_cfg["conditional_switch_deg"])
+    k = model.coordinate_index("elbow_flexion")
+
+    def wrist_table(time, q):
+        xyz = np.asarray(wrist.map(q.shape[0])(q.T)).T
+        return pd.DataFrame({"time": time, "x": xyz[:, 0], "y": xyz[:, 1], "z": xyz[:, 2]})
+
+    kin = pd.read_csv(kinematics_csv)
+    reference = wrist_table(kin["time"].to_numpy(), kin[names].to_numpy())
+    paths, torques, forces = {}, {}, {}
+    for variant, folder in point_dirs.items():
+        states = pd.read_csv(Path(folder) / "states.csv")
+        q = states[names].to_numpy()
+        paths[variant] = wrist_table(states["time"].to_numpy(), q)
+        if variant == "aom":
+            continue
+        controls = pd.read_csv(Path(folder) / "controls.csv")
+        F = controls[list(MUSCLES)].to_numpy()
+        idx = np.clip(np.searchsorted(controls["time_end"].to_numpy(), states["time"].to_numpy()), 0, len(F) - 1)
+        D = np.asarray(geometry.moment_arms.map(q.shape[0])(q.T)).reshape(len(MUSCLES), q.shape[0], len(names))
+        torques[variant] = pd.DataFrame({"time": states["time"], "tau": np.sum(D[:, :, k].T * F[idx], axis=1)})
+        forces[variant] = controls
+    id_torque = pd.read_csv(torques_csv)
+    fmax = np.array([load_parameters()[m].peak_force for m in MUSCLES])
+    figures.wrist_path(paths, reference, out_wrist, dpi)
+    figures.elbow_torque_and_forces(torques, pd.DataFrame({"time": id_torque["time"],
+                                                           "tau": id_torque["elbow_flexion"]}), forces, fmax,
+                                    out_forces, dpi)

@@ -1,0 +1,10 @@
+"""Rule ocp_solve_batch: solve one batch of design points with one NLP build."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.ocp import solve_batch  # noqa: E402
+
+i, p, w = snakemake.input, snakemake.params, snakemake.wildcards
+inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}
+solve_batch(i.design, int(w.batch), p.points_per_job, inputs, w.variant, p.solver, p.muscles, p.lab_up_axis,
+            p.gravity, w.task, snakemake.output.batch)

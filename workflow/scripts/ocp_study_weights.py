@@ -1,0 +1,10 @@
+"""Rule ocp_study_weights: our solves at the study's weights beside its Tables 4.4 and 4.12, Figures 4.6, 4.10."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.ocp import compare_with_thesis, point_dir, study_weights_figures  # noqa: E402
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params
+compare_with_thesis(dict(zip(p.variants, i.responses)), o.table)
+points = {v: str(point_dir(b, 0)) for v, b in zip(p.variants, i.batches)}
+study_weights_figures(i.model, i.kinematics, i.torques, points, p.muscles, o.wrist, o.forces, p.report["dpi"])
