@@ -135,3 +135,14 @@ def test_geometry_matches_opensim_where_the_paths_coincide(unit_model):
         assert t.loc[("wrapped", head), "moment_arm_rrmse_pct"] < 0.5
     assert t.loc[("printed", "BRA"), "moment_arm_rrmse_pct"] > 40  # the y = -0.20559 misprint
     assert t.loc[("corrected", "BRD"), "length_rmse_cm"] < 0.05
+    for head in ("BIClong", "BICshort"):  # with MoBL's moving radius point the biceps follows too
+        assert t.loc[("wrapped", head), "moment_arm_rrmse_pct"] < 2.5
+        assert t.loc[("printed", head), "moment_arm_rrmse_pct"] > 7.0
+
+
+def test_moving_biceps_point_passes_through_the_reference_knots():
+    point = next(p for p in muscle_paths("wrapped")["BIClong"].points if p.moving is not None)
+    assert point.body == "radius" and point.moving.coordinate == "pro_sup"
+    assert point.moving.at(-1.57561)[1] == pytest.approx(-0.0282) and point.moving.at(0.0)[1] == pytest.approx(-0.035)
+    assert point.moving.at(1.57823)[0] == pytest.approx(0.01096)
+    assert point.moving.at(0.0866167)[2] == pytest.approx(-0.01358)

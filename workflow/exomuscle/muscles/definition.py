@@ -5,7 +5,8 @@ Variants:
 - `corrected`: the misprints of `corrections.csv` fixed, and BRA's two conditional points active only where the
   reference model has them (below 46.6° of flexion), switched smoothly.
 - `wrapped`: `corrected` with the reference model's TRI cylinder about the elbow for the triceps tendon and for
-  BRA, which then runs from its origin to its insertion around the cylinder (its conditional points dropped).
+  BRA, which then runs from its origin to its insertion around the cylinder (its conditional points dropped),
+  and with MoBL's biceps via point on the radius, which moves with pro_sup.
 """
 from __future__ import annotations
 
@@ -25,8 +26,20 @@ MUSCLE_BODIES = ("scapula", "humerus", "ulna", "radius")
 @dataclass(frozen=True)
 class PathPoint:
     body: str
-    local: tuple[float, float, float]  # unscaled bone frame, m
+    local: tuple[float, float, float]  # unscaled bone frame, m (for a moving point: its value at coordinate 0)
     label: str                          # e.g. "BRA-2", "BIC_distal-3": where it comes from in via_points.csv
+    moving: "MovingLocation | None" = None
+
+
+@dataclass(frozen=True)
+class MovingLocation:
+    """Each coordinate of a point as a polynomial of one model coordinate (coefficients, highest first)."""
+
+    coordinate: str
+    polynomials: tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]
+
+    def at(self, value):
+        return [sum(c * value ** (len(p) - 1 - i) for i, c in enumerate(p)) for p in self.polynomials]
 
 
 @dataclass(frozen=True)
@@ -146,5 +159,30 @@ def muscle_paths(variant: str = "corrected") -> dict[str, MusclePath]:
                 labels = [p.label for p in points]
                 wraps.append(WrapCylinder(w.surface, w.body, (w.x, w.y, w.z), tuple(_cylinder_axis(
                     (w.rot_x, w.rot_y, w.rot_z)).tolist()), float(w.radius), labels.index(f"{w.paths}-{w.segment_from}")))
+        if variant == "wrapped":
+            points = _insert_moving_points(points, muscle, portion)
+            wraps = [WrapCylinder(w.name, w.body, w.origin, w.axis, w.radius,
+                                  [p.label for p in points].index(labels[w.segment])) for w in wraps]
         paths[muscle] = MusclePath(muscle, tuple(points), conditions, tuple(wraps))
     return paths
+
+
+def _insert_moving_points(points: list[PathPoint], muscle: str, portion) -> list[PathPoint]:
+    table = _read("moving_points.csv")
+    rows = table[table["paths"].isin([muscle, portion])]
+    if rows.empty:
+        return points
+    groups = rows.groupby(["paths", "before", "body", "coordinate"], sort=False)
+    for (path, before, body, coordinate), g in groups:
+        polys = {}
+        for r in g.itertuples():
+            knots = np.array(str(r.knots_rad).split(";"), float)
+            values = np.array(str(r.values_m).split(";"), float)
+            polys[r.axis] = tuple(np.polyfit(knots, values, len(knots) - 1).tolist())
+        if set(polys) != {"x", "y", "z"}:
+            raise ValueError(f"moving_points.csv: {path} point before {before} needs x, y and z rows")
+        moving = MovingLocation(coordinate, (polys["x"], polys["y"], polys["z"]))
+        label = f"{path}-{int(before)}"
+        index = [p.label for p in points].index(label)
+        points = points[:index] + [PathPoint(body, tuple(moving.at(0.0)), f"{path}-moving", moving)] + points[index:]
+    return points

@@ -57,7 +57,12 @@ class MuscleGeometry:
 
     def _in_frame(self, frame: str, point) -> ca.SX:
         """A path point expressed in the frame of an ancestor body (lengths are frame-invariant)."""
-        return self.sym.relative_point(frame, point.body, np.asarray(point.local) * self.sym.model.scales[point.body])
+        scale = self.sym.model.scales[point.body]
+        if point.moving is None:
+            return self.sym.relative_point(frame, point.body, np.asarray(point.local) * scale)
+        q = self.sym.q[self.sym.model.coordinate_index(point.moving.coordinate)]
+        R, p = self.sym.relative_pose(frame, point.body)
+        return p + R @ (scale * ca.vertcat(*point.moving.at(q)))
 
     def _proximal(self, a: str, b: str) -> str:
         return a if a in self.sym.chain(b) else b
