@@ -8,6 +8,7 @@ from pathlib import Path
 
 import yaml
 
+from exomuscle.cli_rsm import add_rsm_fit_parser
 from exomuscle.config import ConfigError, deep_merge, load_config
 from exomuscle.logs import setup
 from exomuscle.ocp.costs import COSTS
@@ -58,6 +59,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--config", default="config/config.yaml", help="the study configuration")
     s.add_argument("--configfile", action="append", help="override file(s) merged over --config")
     s.set_defaults(run=_solve)
+    add_rsm_fit_parser(sub)
     return p
 
 
