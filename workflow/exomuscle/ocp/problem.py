@@ -4,15 +4,26 @@ States x = [q, q̇] of the twelve coordinates, controls per interval u = Q_H (AO
 piecewise constant. Dynamics are imposed implicitly: q̈ at every collocation point is a variable, and
 inverse dynamics must equal the applied torques there, ID(q, q̇, q̈) = Q_H + D(q)ᵀ F_M, with D the muscles'
 moment arms about every coordinate. That avoids factorising the mass matrix inside the NLP; a prototype measured
-it several times faster than the explicit M⁻¹ form, for the same solution. One interval is one CasADi SX
-function, mapped over the grid, so the NLP builds in seconds and the weights p_T, p_Q, p_Mu are parameters:
-a process builds the problem once per (task, model, cost, grid) and solves every design point with it.
+it several times faster than the explicit M⁻¹ form, for the same solution. The weights p_T, p_Q, p_Mu are NLP
+parameters: a process builds the problem once per (task, model, cost, grid) and solves every design point with it.
+
+Everything nonlinear happens at one collocation point (inverse dynamics, moment arms, costs), so the NLP and its
+exact derivatives are assembled from one SX point function and its derivatives, mapped over the grid
+(`PointwiseNLP`); the point functions are compiled to C and cached. Against nlpsol's own derivatives of the
+expanded NLP (still available: `OCPSettings(derivatives="plain")`, used by the tests) it builds in 0.5 s instead
+of 20 s and evaluates the Lagrangian Hessian 10x faster, for the same NLP (benchmarks/ocp_levers.py).
 """
 from __future__ import annotations
 
+import hashlib
 import logging
+import os
+import subprocess
+import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -29,6 +40,7 @@ from exomuscle.stages.kinematics import POSE_COLUMNS
 
 log = logging.getLogger(__name__)
 MODELS = ("aom", "amm")
+DERIVATIVES = ("structured", "plain")
 ELBOW = "elbow_flexion"
 
 
@@ -69,14 +81,18 @@ class OCPSettings:
     n_intervals: int = 50
     degree: int = 3
     beta_elbow: float = 1000.0
-    wen_epsilon: float = 1e-3
+    wen_epsilon: float = 1e12  # (N/m²)³: the cube root is smoothed where the net stress is below 1e4 N/m²
     wen_torque: str = "inverse_dynamics"  # or "control": x_s from the residual elbow torque Q_H,E
     muscle_variant: str = "corrected"
     conditional_switch_deg: float = 2.0
     velocity_bound: float = 20.0     # rad/s
     torque_bound: float = 500.0      # N·m
     ipopt: dict = field(default_factory=dict)
-    expand: bool = True
+    fix_initial_state: bool = True   # the first node at the identified [q, q̇] (see _bounds)
+    expand: bool = True              # plain path only: expand the MX NLP to SX before CasADi differentiates it
+    derivatives: str = "structured"  # "structured": assembled from one collocation point; "plain": nlpsol's own
+    codegen: bool = True             # structured only: compile the point functions to C (cached), else CasADi's VM
+    cache_dir: str | None = None     # compiled point functions; default $EXOMUSCLE_CACHE or ~/.cache/exomuscle
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -85,10 +101,25 @@ class OCPSettings:
             raise ValueError(f"muscle cost {self.cost!r} is not one of {COSTS}")
         if self.wen_torque not in ("inverse_dynamics", "control"):
             raise ValueError(f"wen_torque {self.wen_torque!r} must be 'inverse_dynamics' or 'control'")
+        if self.derivatives not in DERIVATIVES:
+            raise ValueError(f"derivatives {self.derivatives!r} is not one of {DERIVATIVES}")
 
 
+# Measured on E.FE, N=50, against tol=1e-9 solutions (benchmarks/ocp_levers.py): the adaptive barrier update
+# takes 15 iterations instead of 36 (Cr) and 16 instead of 29 (Fo) and lands closer to the tight solution
+# (max |dF| 0.3 N and 1.6 N, against 2.4 N and 30 N for the monotone update at the same tol). Without the
+# matching-based permutation MUMPS factorises the KKT matrix with 40 % fewer operations; a smaller pivot
+# tolerance and memory reserve shave a little more. None of them moves the solution beyond tolerance noise.
 DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver": "mumps",
-                 "mumps_scaling": 0, "mumps_pivot_order": 0, "sb": "yes"}
+                 "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
+                 "mumps_mem_percent": 100, "mu_strategy": "adaptive", "sb": "yes"}
+# Wen's cost is not convex (a cube root of a sum of cubes): from the study's initial guess the adaptive update
+# ends in another local minimum (objective 0.0344 against 0.0276), so Wen keeps IPOPT's monotone update.
+COST_IPOPT = {"wen": {"mu_strategy": "monotone"}}
+# A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
+WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
+                    "warm_start_slack_bound_push": 1e-9, "warm_start_slack_bound_frac": 1e-9,
+                    "warm_start_mult_bound_push": 1e-9}
 
 
 class OCP:
@@ -137,7 +168,36 @@ class OCP:
         self.ref_nodes = self.data.at(self.t_nodes)
 
     # --- NLP ---------------------------------------------------------------------------------------------
-    def _interval_function(self) -> ca.Function:
+    def _point_function(self) -> ca.Function:
+        """One collocation point: (x=[q, q̇], q̈, u, q_ref, g, τ_ref, w) -> (ID residual, w·[T, Q, Mu] terms).
+
+        Everything nonlinear in the NLP happens at a collocation point: the interval function strings d of them
+        together with the (linear) collocation equations, and the structured derivatives differentiate it alone."""
+        n, nf = self.n, self.n_f
+        x = ca.SX.sym("x", 2 * n)
+        a = ca.SX.sym("a", n)
+        u = ca.SX.sym("u", n + nf)
+        qref = ca.SX.sym("qref", n)
+        grav = ca.SX.sym("g", 3)
+        tau_ref = ca.SX.sym("tau_ref")  # inverse-dynamics elbow torque (Wen's x_s)
+        w = ca.SX.sym("w")              # quadrature weight B_j h
+        q, v = x[:n], x[n:]
+        Q, F = u[:n], u[n:]
+        beta = np.ones(n)
+        if self.muscles:
+            beta[self.elbow] = self.s.beta_elbow
+        applied = Q + (self.geometry.moment_arms(q).T @ F if self.muscles else 0)
+        residual = self.sym.inverse_dynamics(q, v, a, grav) - applied
+        JM = 0
+        if self.muscles:
+            torque = tau_ref if self.s.wen_torque == "inverse_dynamics" else Q[self.elbow]
+            JM = w * muscle_cost(self.s.cost, F, self.fmax, self.pcsa, torque, self.s.wen_epsilon)
+        terms = ca.vertcat(w * ca.sumsqr(q - qref), w * ca.sum1(beta * Q**2), JM)
+        return ca.Function("point", [x, a, u, qref, grav, tau_ref, w], [residual, terms],
+                           ["x", "a", "u", "qref", "g", "tau_ref", "w"], ["residual", "terms"])
+
+    def _interval_function(self, point: ca.Function) -> ca.Function:
+        """One interval: collocation equations and point residuals, interleaved per point, and the terms."""
         n, d, nf = self.n, self.s.degree, self.n_f
         x0 = ca.SX.sym("x0", 2 * n)
         xc = ca.SX.sym("xc", 2 * n, d)
@@ -145,28 +205,16 @@ class OCP:
         u = ca.SX.sym("u", n + nf)
         qref = ca.SX.sym("qref", n, d)
         grav = ca.SX.sym("g", 3, d)
-        tau_ref = ca.SX.sym("tau_ref", d)  # inverse-dynamics elbow torque (Wen's x_s)
-        Q, F = u[:n], u[n:]
-        beta = np.ones(n)
-        if self.muscles:
-            beta[self.elbow] = self.s.beta_elbow
-        ID = self.sym.inverse_dynamics
-        D = self.geometry.moment_arms if self.muscles else None
-        eqs, JT, JQ, JM = [], 0, 0, 0
+        tau_ref = ca.SX.sym("tau_ref", d)
+        eqs, terms = [], 0
         X = [x0] + [xc[:, j] for j in range(d)]
         for j in range(d):
             xp = sum(self.C[r, j + 1] * X[r] for r in range(d + 1))
-            q, v = xc[:n, j], xc[n:, j]
-            eqs.append(xp - self.h * ca.vertcat(v, a[:, j]))
-            applied = Q + (D(q).T @ F if self.muscles else 0)
-            eqs.append(ID(q, v, a[:, j], grav[:, j]) - applied)
-            w = self.B[j + 1] * self.h
-            JT += w * ca.sumsqr(q - qref[:, j])
-            JQ += w * ca.sum1(beta * Q**2)
-            if self.muscles:
-                torque = tau_ref[j] if self.s.wen_torque == "inverse_dynamics" else Q[self.elbow]
-                JM += w * muscle_cost(self.s.cost, F, self.fmax, self.pcsa, torque, self.s.wen_epsilon)
-        return ca.Function("interval", [x0, xc, a, u, qref, grav, tau_ref], [ca.vertcat(*eqs), JT, JQ, JM])
+            eqs.append(xp - self.h * ca.vertcat(xc[n:, j], a[:, j]))
+            residual, t = point(xc[:, j], a[:, j], u, qref[:, j], grav[:, j], tau_ref[j], self.B[j + 1] * self.h)
+            eqs.append(residual)
+            terms = terms + t
+        return ca.Function("interval", [x0, xc, a, u, qref, grav, tau_ref], [ca.vertcat(*eqs), terms])
 
     def _build(self):
         n, d, N, nf = self.n, self.s.degree, self.s.n_intervals, self.n_f
@@ -175,24 +223,55 @@ class OCP:
         A = ca.MX.sym("A", n, d * N)
         U = ca.MX.sym("U", n + nf, N)
         p = ca.MX.sym("p", 3)
-        interval = self._interval_function().map(N, "serial")
-        tau_ref = self.ref["tau"][:, self.elbow].reshape(N, d).T
+        w = ca.vertcat(ca.vec(X), ca.vec(XC), ca.vec(A), ca.vec(U))
+        self._layout = (X.shape, XC.shape, A.shape, U.shape)
+        point = self._point_function()
+        opts = {"ipopt": self.ipopt_options(), "print_time": False, "record_time": True}
+        if self.s.derivatives == "plain":
+            f, g, terms = self._plain_nlp(point, X, XC, A, U, p)
+            opts["expand"] = self.s.expand
+        else:
+            nlp = PointwiseNLP(self, point, w, p)
+            f, g, terms = nlp.f, nlp.g, nlp.terms
+            # Compiled point functions have no derivatives, so nlpsol must not differentiate the oracle after the
+            # solve (its `nlp_grad` recomputes f, g and lam_x; IPOPT's own values are returned instead).
+            opts.update(expand=False, no_nlp_grad=True, calc_lam_p=False, calc_lam_x=False, calc_f=False,
+                        calc_g=False, **nlp.derivatives)
+            self.derivative_fns = nlp.derivatives
+        self.nlp_size = (w.shape[0], g.shape[0])
+        self.n_g = g.shape[0]
+        self._nlp = {"x": w, "p": p, "f": f, "g": g}
+        self._opts = opts
+        self.solver = ca.nlpsol("ocp", "ipopt", self._nlp, opts)
+        self._warm_solver = None  # created on the first warm start (nlpsol options are fixed at creation)
+        self.terms_fn = ca.Function("terms", [w], [terms])
+        self._bounds()
+
+    def ipopt_options(self, warm: bool = False) -> dict:
+        """IPOPT's options: our defaults, the cost's exceptions, then the settings (config) on top."""
+        cost = self.s.cost if self.muscles else None
+        return {**DEFAULT_IPOPT, **COST_IPOPT.get(cost, {}), **(WARM_START_IPOPT if warm else {}), **self.s.ipopt}
+
+    def _split(self, w):
+        """Views (X, XC, A, U) of a decision vector in the NLP's layout."""
+        parts, start = [], 0
+        for rows, cols in self._layout:
+            parts.append(ca.reshape(w[start:start + rows * cols], rows, cols))
+            start += rows * cols
+        return parts
+
+    def _plain_nlp(self, point, X, XC, A, U, p):
+        """The NLP as one mapped interval function; nlpsol derives everything (slow to build when expanded)."""
+        N, d = self.s.n_intervals, self.s.degree
+        interval = self._interval_function(point).map(N, "serial")
         # Matrix inputs of a mapped function are concatenated horizontally, interval after interval, which is
         # how XC, A and the references at the collocation times are laid out.
-        eqs, JT, JQ, JM = interval(X[:, :-1], XC, A, U, ca.DM(self.ref["q"].T), ca.DM(self.ref["gravity"].T),
-                                   ca.DM(tau_ref))
-        continuity = X[:, 1:] - XC[:, d - 1::d]
-        terms = ca.vertcat(ca.sum2(JT), ca.sum2(JQ), ca.sum2(JM))
-        w = ca.vertcat(ca.vec(X), ca.vec(XC), ca.vec(A), ca.vec(U))
-        g = ca.vertcat(ca.vec(eqs), ca.vec(continuity))
-        f = ca.dot(p, terms)
-        self._layout = (X.shape, XC.shape, A.shape, U.shape)
-        self.nlp_size = (w.shape[0], g.shape[0])
-        opts = {"expand": self.s.expand, "ipopt": {**DEFAULT_IPOPT, **self.s.ipopt}, "print_time": False}
-        self.solver = ca.nlpsol("ocp", "ipopt", {"x": w, "p": p, "f": f, "g": g}, opts)
-        self.terms_fn = ca.Function("terms", [w], [terms])
-        self.n_g = g.shape[0]
-        self._bounds()
+        tau_ref = self.ref["tau"][:, self.elbow].reshape(N, d).T
+        eqs, terms = interval(X[:, :-1], XC, A, U, ca.DM(self.ref["q"].T), ca.DM(self.ref["gravity"].T),
+                              ca.DM(tau_ref))
+        continuity = X[:, 1:] - XC[:, d - 1::d]  # Radau's last collocation point is the interval's end
+        terms = ca.sum2(terms)
+        return ca.dot(p, terms), ca.vertcat(ca.vec(eqs), ca.vec(continuity)), terms
 
     def _bounds(self):
         n, N, d, nf = self.n, self.s.n_intervals, self.s.degree, self.n_f
@@ -203,6 +282,11 @@ class OCP:
         big = np.inf * np.ones(n * d * N)
         self.lbx = np.concatenate([np.tile(lo_x, N + 1), np.tile(lo_x, d * N), -big, np.tile(lo_u, N)])
         self.ubx = np.concatenate([np.tile(hi_x, N + 1), np.tile(hi_x, d * N), big, np.tile(hi_u, N)])
+        if self.s.fix_initial_state:
+            # Radau's quadrature never sees t0, so a free first node is untracked: the solver would pick a start
+            # velocity that cancels the first intervals' torques. The motion starts where identification says.
+            x0 = np.clip(np.concatenate([self.ref_nodes["q"][0], self.ref_nodes["qd"][0]]), lo_x, hi_x)
+            self.lbx[:2 * n] = self.ubx[:2 * n] = x0
 
     def initial_guess(self) -> np.ndarray:
         """States from the identified kinematics, Q_H from inverse dynamics, F_M at 1 % of F_max (the study's)."""
@@ -221,20 +305,272 @@ class OCP:
         X, XC, A, U = (p.reshape(shape, order="F") for p, shape in zip(parts, self._layout))
         return {"X": X, "XC": XC, "A": A, "U": U}
 
+    def pack(self, X, XC, A, U) -> np.ndarray:
+        """The decision vector of (X, XC, A, U), the inverse of `unpack`."""
+        parts = (X, XC, A, U)
+        for part, shape, name in zip(parts, self._layout, ("X", "XC", "A", "U")):
+            if np.shape(part) != shape:
+                raise ValueError(f"{name} has shape {np.shape(part)}, expected {shape}")
+        return np.concatenate([np.asarray(p, float).ravel(order="F") for p in parts])
+
+    def pack(self, X, XC, A, U) -> np.ndarray:
+        """The decision vector of given trajectories: the inverse of `unpack`."""
+        parts = (X, XC, A, U)
+        for part, shape in zip(parts, self._layout):
+            if np.shape(part) != shape:
+                raise ValueError(f"expected shapes {self._layout}, got {[np.shape(p) for p in parts]}")
+        return np.concatenate([np.asarray(p).ravel(order="F") for p in parts])
+
     def solve(self, p_T: float, p_Q: float, p_Mu: float = 0.0, warm_start: dict | None = None) -> "Solution":
+        """Solve for the weights from the study's initial guess or from `warm_start`: a Solution's `primal_dual`
+        (x, lam_x, lam_g: a primal-dual start with IPOPT's warm-start options) or just {"x": ...} (primal only).
+
+        Beware warm starts between design points at tol 1e-6: the force sharing is so flat that IPOPT may
+        accept the neighbour's forces as optimal (benchmarks/ocp_levers.py measures it)."""
         if not self.muscles and p_Mu:
             raise ValueError("the arm-only model has no muscle term: p_Mu must be 0")
         args = dict(x0=self.initial_guess(), p=[p_T, p_Q, p_Mu], lbx=self.lbx, ubx=self.ubx,
                     lbg=np.zeros(self.n_g), ubg=np.zeros(self.n_g))
+        solver = self.solver
         if warm_start:
-            args.update(x0=warm_start["x"], lam_x0=warm_start["lam_x"], lam_g0=warm_start["lam_g"])
+            args["x0"] = warm_start["x"]
+            if "lam_x" in warm_start and "lam_g" in warm_start:
+                args.update(lam_x0=warm_start["lam_x"], lam_g0=warm_start["lam_g"])
+                solver = self._warm()
         t0 = time.perf_counter()
-        sol = self.solver(**args)
+        sol = solver(**args)
         wall = time.perf_counter() - t0
-        stats = self.solver.stats()
+        stats = solver.stats()
         return Solution(self, np.asarray(sol["x"]).ravel(), (p_T, p_Q, p_Mu), stats, wall,
                         {"x": np.asarray(sol["x"]).ravel(), "lam_x": np.asarray(sol["lam_x"]).ravel(),
                          "lam_g": np.asarray(sol["lam_g"]).ravel()})
+
+    def _warm(self) -> ca.Function:
+        """The same NLP with IPOPT's warm-start options (cheap to create: no derivatives are generated, except
+        on the plain path, where nlpsol differentiates again)."""
+        if self._warm_solver is None:
+            self._warm_solver = ca.nlpsol("ocp_warm", "ipopt", self._nlp,
+                                          {**self._opts, "ipopt": self.ipopt_options(warm=True)})
+        return self._warm_solver
+
+
+class PointwiseNLP:
+    """The NLP with its first and second derivatives assembled from one collocation point.
+
+    Why: the node states X_k enter only the linear collocation and continuity equations, and all nonlinear
+    terms (inverse dynamics, moment arms, costs) live at one collocation point and touch only that point's
+    [q, q̇], q̈ and its interval's controls u. So the constraint Jacobian is a constant (linear part) plus one
+    small block per point, and the Lagrangian Hessian is a sum of one 55x55 block per point (the blocks of the
+    d points of an interval overlap on u). Differentiating one point in SX and mapping it over the grid builds
+    in about a second, where nlpsol's `expand` colours and differentiates the whole 7 500-variable graph
+    (20 s at N=50); the small point functions also evaluate faster than one big expanded graph (their work
+    vectors stay in cache), and they compile to C in seconds (`OCPSettings.codegen`).
+
+    Exposes f, g, terms (MX of w and p) and `derivatives`: nlpsol's grad_f, jac_g and hess_lag options
+    (nlp_grad_f(x, p) -> (f, grad), nlp_jac_g(x, p) -> (g, jac), nlp_hess_l(x, p, lam_f, lam_g) -> triu(H)).
+    """
+
+    def __init__(self, ocp: "OCP", point: ca.Function, w: ca.MX, p: ca.MX):
+        self.ocp = ocp
+        s = ocp.s
+        n, d, N = ocp.n, s.degree, s.n_intervals
+        self.P = d * N                                   # collocation points, interval-major
+        self.n_x = w.shape[0]
+        self.n_eq = d * (3 * n)                          # equations of one interval: (colloc 2n, residual n) x d
+        self.n_g = N * self.n_eq + 2 * n * N             # + continuity
+        fns = _compiled(self._point_derivatives(point), s) if s.codegen else self._point_derivatives(point)
+        self.fns = {k: f.map(self.P, "serial") for k, f in fns.items()}
+        self.sp = {k: f.sparsity_out(f.n_out() - 1) for k, f in fns.items()}
+        self.columns = self._point_columns()
+        self.res_rows = self._residual_rows()
+        # g = lin w + place vec(residuals): the constant linear rows, and where each point's residual goes
+        self.lin = ca.DM.triplet(*self._linear_part(), self.n_g, self.n_x)
+        n_res = n * self.P
+        self.place = ca.DM.triplet(self.res_rows.ravel().tolist(), list(range(n_res)), [1.0] * n_res, self.n_g, n_res)
+        self.w, self.p = w, p
+        self.terms = ca.sum2(self.fns["terms"](*self._args(w)))
+        self.f = ca.dot(p, self.terms)
+        self.g = self._constraints(w, self.fns["residual"](*self._args(w)))
+        self.derivatives = {"grad_f": self._grad_f(), "jac_g": self._jac_g(), "hess_lag": self._hess_lag()}
+
+    # --- the point and its derivatives ----------------------------------------------------------------
+    @staticmethod
+    def _point_derivatives(point: ca.Function) -> dict[str, ca.Function]:
+        """SX functions of one point, y = [x, a, u] its variables; σ weighs the terms (σ = λ_f p), λ the
+        residual: residual, terms, jac -> (residual, d residual/dy), grad -> (σ·terms, d(σ·terms)/dy),
+        hess -> triu d²(λ·residual + σ·terms)/dy²."""
+        args = point.sx_in()
+        y = ca.vertcat(*args[:3])
+        residual, terms = point(*args)
+        sigma = ca.SX.sym("sigma", 3)
+        lam = ca.SX.sym("lam", residual.shape[0])
+        weighted = ca.dot(sigma, terms)
+        lagrangian = ca.dot(lam, residual) + weighted
+        return {
+            "residual": ca.Function("exo_point_residual", args, [residual]),
+            "terms": ca.Function("exo_point_terms", args, [terms]),
+            "jac": ca.Function("exo_point_jac", args, [residual, ca.jacobian(residual, y)]),
+            "grad": ca.Function("exo_point_grad", args + [sigma], [weighted, ca.densify(ca.gradient(weighted, y))]),
+            "hess": ca.Function("exo_point_hess", args + [lam, sigma], [ca.triu(ca.hessian(lagrangian, y)[0])]),
+        }
+
+    def _args(self, w: ca.MX) -> list:
+        """Inputs of the mapped point functions: one column per collocation point."""
+        o = self.ocp
+        X, XC, A, U = o._split(w)
+        d, N = o.s.degree, o.s.n_intervals
+        interval_of_point = np.repeat(np.arange(N), d).tolist()
+        return [XC, A, U[:, interval_of_point], ca.DM(o.ref["q"].T), ca.DM(o.ref["gravity"].T),
+                ca.DM(o.ref["tau"][:, o.elbow][None, :]), ca.DM(np.tile(o.B[1:] * o.h, N)[None, :])]
+
+    # --- index bookkeeping (numpy, once) --------------------------------------------------------------
+    def _point_columns(self) -> np.ndarray:
+        """(P, ny): index in w of each variable y = [x, a, u] of every collocation point. The local order maps
+        monotonically onto w's (X, XC, A, U) blocks, so an upper-triangular block stays upper-triangular."""
+        o = self.ocp
+        n, nu, N, d = o.n, o.n + o.n_f, o.s.n_intervals, o.s.degree
+        o_xc = 2 * n * (N + 1)
+        o_a = o_xc + 2 * n * d * N
+        o_u = o_a + n * d * N
+        pt = np.arange(self.P)[:, None]
+        return np.hstack([o_xc + 2 * n * pt + np.arange(2 * n), o_a + n * pt + np.arange(n),
+                          o_u + nu * (pt // d) + np.arange(nu)])
+
+    def _residual_rows(self) -> np.ndarray:
+        """(P, n): rows of g holding each point's inverse-dynamics residual (after its collocation rows)."""
+        n, d = self.ocp.n, self.ocp.s.degree
+        pt = np.arange(self.P)[:, None]
+        return (pt // d) * self.n_eq + (pt % d) * 3 * n + 2 * n + np.arange(n)
+
+    def _linear_part(self):
+        """Constant triplets of the linear rows of g: collocation sum_r C[r, j] X_r - h [q̇_j, q̈_j] = 0, then
+        continuity X_{k+1} - XC_{k, d} = 0."""
+        o = self.ocp
+        n, d, N, h = o.n, o.s.degree, o.s.n_intervals, o.h
+        n2 = 2 * n
+        o_xc = n2 * (N + 1)
+        o_a = o_xc + n2 * d * N
+        rows, cols, vals = [], [], []
+        i = np.arange(n2)
+        for pt in range(self.P):
+            k, j = divmod(pt, d)
+            r0 = k * self.n_eq + j * 3 * n + i
+            node = [n2 * k + i] + [o_xc + n2 * (k * d + r) + i for r in range(d)]
+            for r in range(d + 1):
+                rows.append(r0), cols.append(node[r]), vals.append(np.full(n2, o.C[r, j + 1]))
+            derivative = np.where(i < n, o_xc + n2 * pt + n + i, o_a + n * pt + i - n)  # q̇_j, then q̈_j
+            rows.append(r0), cols.append(derivative), vals.append(np.full(n2, -h))
+        c = N * self.n_eq + np.arange(n2 * N)
+        k, r = np.divmod(np.arange(n2 * N), n2)
+        rows += [c, c]
+        cols += [n2 * (k + 1) + r, o_xc + n2 * (d * k + d - 1) + r]
+        vals += [np.ones(c.size), -np.ones(c.size)]
+        return np.concatenate(rows).tolist(), np.concatenate(cols).tolist(), np.concatenate(vals).tolist()
+
+    # --- assembled functions ---------------------------------------------------------------------------
+    def _constraints(self, w, residual):
+        return ca.mtimes(self.lin, w) + ca.mtimes(self.place, ca.vec(residual))
+
+    def _grad_f(self) -> ca.Function:
+        weighted, grad = self.fns["grad"](*self._args(self.w), self.p)
+        cols = self.columns.ravel()
+        g = _assemble(ca.vec(grad), cols, np.zeros(cols.size, int), (self.n_x, 1))
+        return ca.Function("nlp_grad_f", [self.w, self.p], [ca.sum2(weighted), ca.densify(g)], ["x", "p"],
+                           ["f", "grad"])
+
+    def _jac_g(self) -> ca.Function:
+        residual, jac = self.fns["jac"](*self._args(self.w))
+        jr, jc = _triplet(self.sp["jac"])
+        lr, lc = _triplet(self.lin.sparsity())
+        rows = np.concatenate([lr, self.res_rows[:, jr].ravel()])
+        cols = np.concatenate([lc, self.columns[:, jc].ravel()])
+        values = ca.vertcat(ca.DM(self.lin.nonzeros()), jac.nz[:])
+        J = _assemble(values, rows, cols, (self.n_g, self.n_x))
+        return ca.Function("nlp_jac_g", [self.w, self.p], [self._constraints(self.w, residual), J], ["x", "p"],
+                           ["g", "jac_g_x"])
+
+    def _hess_lag(self) -> ca.Function:
+        lam_f = ca.MX.sym("lam_f")
+        lam_g = ca.MX.sym("lam_g", self.n_g)
+        lam = ca.reshape(lam_g[self.res_rows.ravel().tolist()], self.ocp.n, self.P)
+        H = self.fns["hess"](*self._args(self.w), lam, lam_f * self.p)
+        hr, hc = _triplet(self.sp["hess"])
+        H = _assemble(H.nz[:], self.columns[:, hr].ravel(), self.columns[:, hc].ravel(), (self.n_x, self.n_x))
+        return ca.Function("nlp_hess_l", [self.w, self.p, lam_f, lam_g], [H], ["x", "p", "lam_f", "lam_g"],
+                           ["triu_hess_gamma_x_x"])
+
+
+# -Og: register allocation without the expensive -O1 passes. The point Hessian (80 000 SX instructions) compiles
+# in 4 s and runs 15x faster than on CasADi's VM; -O0 compiles in 3 s but runs 3x slower, -O1 runs no faster and
+# compiles in 28 s, -O2 in 50 s.
+CODEGEN_FLAGS = ("-Og", "-g0", "-shared", "-fPIC")
+
+
+def _compiled(functions: dict[str, ca.Function], settings: OCPSettings) -> dict[str, ca.Function]:
+    """The functions compiled to C, one library each, reused from a cache keyed by the hash of the C source.
+
+    Why: CasADi's virtual machine spends ~5 ns per SX instruction, -Og code well under 1 ns, and the point
+    Hessian is evaluated at every collocation point of every iteration. The source does not depend on the
+    grid, the task or the weights (they are inputs), so the compile is a one-off per subject model and cost;
+    the key covers the complete source, so a cached library is exactly what this build would compile.
+    Libraries missing from the cache are compiled in parallel. Without a working C compiler the SX functions
+    are returned unchanged: same numbers, slower."""
+    compiler = os.environ.get("CC", "cc")
+    cache = Path(settings.cache_dir or os.environ.get("EXOMUSCLE_CACHE") or Path.home() / ".cache" / "exomuscle")
+    sources, libraries = {}, {}
+    for k, f in functions.items():
+        cg = ca.CodeGenerator(f"{f.name()}.c")
+        cg.add(f)
+        sources[k] = cg.dump()
+        key = hashlib.sha256("\n".join([sources[k], compiler, *CODEGEN_FLAGS]).encode()).hexdigest()[:20]
+        libraries[k] = cache / f"{f.name()}_{key}.so"
+    missing = [k for k in functions if not libraries[k].exists()]
+    try:
+        with ThreadPoolExecutor(max_workers=max(1, min(len(missing), _cpus()))) as pool:
+            list(pool.map(lambda k: _compile(sources[k], libraries[k], compiler), missing))
+        return {k: ca.external(f.name(), str(libraries[k])) for k, f in functions.items()}
+    except (OSError, RuntimeError, subprocess.CalledProcessError) as err:
+        log.warning("compiling the OCP point functions failed (%s): using CasADi's virtual machine", err)
+        return functions
+
+
+def _cpus() -> int:
+    """CPUs this process may use (Linux honours the affinity mask a scheduler may set)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def _compile(source: str, library: Path, compiler: str) -> None:
+    """Compile in a private temporary directory, then move into place atomically (parallel jobs may race)."""
+    library.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(dir=library.parent) as tmp:
+        c_file, so_file = Path(tmp) / "f.c", Path(tmp) / "f.so"
+        c_file.write_text(source)
+        subprocess.run([compiler, *CODEGEN_FLAGS, str(c_file), "-o", str(so_file), "-lm"], check=True,
+                       capture_output=True)
+        os.replace(so_file, library)
+    log.info("compiled %s in %.1f s", library.name, time.perf_counter() - t0)
+
+
+def _triplet(sp: ca.Sparsity) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column of every structural nonzero, in CasADi's (column-major) order."""
+    r, c = sp.get_triplet()
+    return np.asarray(r, int), np.asarray(c, int)
+
+
+def _assemble(values: ca.MX, rows: np.ndarray, cols: np.ndarray, shape: tuple[int, int]) -> ca.MX:
+    """Sparse MX of `shape` whose entry (rows[i], cols[i]) is the sum of the values[i] that land there.
+    Unique positions need only a gather; overlapping ones (the controls shared by an interval's points) are
+    summed by one constant sparse matrix product."""
+    key = cols.astype(np.int64) * shape[0] + rows
+    unique, slot = np.unique(key, return_inverse=True)  # sorted: CasADi's column-major order
+    sp = ca.Sparsity.triplet(shape[0], shape[1], (unique % shape[0]).tolist(), (unique // shape[0]).tolist())
+    if unique.size == key.size:
+        nz = values[np.argsort(key, kind="stable").tolist()]
+    else:
+        S = ca.DM(ca.Sparsity.triplet(unique.size, key.size, slot.tolist(), list(range(key.size))), 1.0)
+        nz = ca.mtimes(S, values)
+    return ca.sparsity_cast(nz, sp)
 
 
 @dataclass

@@ -1,0 +1,268 @@
+"""What makes the OCP fast, measured: derivatives, IPOPT options, warm starts, and the number of intervals.
+
+Every section prints one table for E.FE (the default study's kinematics under results/: run `make reproduce`
+first). Linear algebra runs on one thread (OMP_NUM_THREADS=1, set before anything is imported).
+
+- derivatives: how the NLP's derivatives are made (nlpsol's own on the expanded graph, or assembled from one
+  collocation point, on CasADi's VM or compiled): build s, ms per Hessian / Jacobian call, solve s.
+- options: IPOPT option sets against a tight reference (tol 1e-9): iterations, solve s, and how far the
+  solution moves, max |dF| (N) and max |dq| (rad). The force sharing is flat: newtons can be tolerance noise.
+- warm: a primal-dual (or primal) warm start from a neighbouring design point (one weight x1.5 or /1.5).
+- design: our IPOPT defaults against the previous options over the study's final design (Tables 4.7-4.9).
+- intervals: solutions on N = 10 ... 250 intervals; the forces (piecewise constant, sampled at interval
+  midpoints, interpolated linearly on a common grid) against the finest grid: max and rms |dF|, in N and as a
+  percentage of F_max.
+
+    .venv/bin/python benchmarks/ocp_levers.py [--sections derivatives options warm intervals]
+        [--costs cr fo wen] [--intervals 50] [--repeat 3] [--grids 10 20 30 50 80 120 160 250] [--no-plain]
+    (--sections also takes design)
+"""
+from __future__ import annotations
+
+import os
+
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+import argparse  # noqa: E402
+import statistics  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from exomuscle.config import load_config  # noqa: E402
+from exomuscle.model.definition import Model  # noqa: E402
+from exomuscle.muscles.definition import MUSCLES  # noqa: E402
+from exomuscle.ocp.problem import OCP, OCPSettings, TaskData  # noqa: E402
+from exomuscle.paths import REPO_ROOT  # noqa: E402
+from exomuscle.stages.ocp import solver_settings  # noqa: E402
+
+TASK = "efe"
+# IPOPT's and MUMPS' own defaults (with the config's mumps_scaling 0 and pivot order 0): the previous setup.
+PREVIOUS = {"mu_strategy": "monotone", "mumps_permuting_scaling": 7, "mumps_pivtol": 1e-6, "mumps_mem_percent": 1000}
+REFERENCE = {**PREVIOUS, "tol": 1e-9}
+OPTION_SETS = {
+    "previous (monotone, MUMPS defaults)": PREVIOUS,
+    "+ mu_strategy adaptive": {**PREVIOUS, "mu_strategy": "adaptive"},
+    "+ mumps_permuting_scaling 0": {**PREVIOUS, "mu_strategy": "adaptive", "mumps_permuting_scaling": 0},
+    "+ mumps_pivtol 1e-8, mem 100 % (defaults)": {},
+    "defaults, monotone": {"mu_strategy": "monotone"},
+    "defaults + min_refinement_steps 0": {"min_refinement_steps": 0},
+    "defaults + nlp_scaling_method none": {"nlp_scaling_method": "none"},
+    "defaults + tol 1e-8": {"tol": 1e-8},
+    # not adopted: skips the residual check that catches an inaccurate factorisation (small pivot tolerance)
+    "defaults + fast_step_computation": {"fast_step_computation": "yes"},
+}
+# The study's final face-centred designs (Tables 4.7-4.9, as transcribed for the tests).
+DESIGN_TABLES = {"cr": "thesis_table_4_7.csv", "fo": "thesis_table_4_8.csv", "wen": "thesis_table_4_9.csv"}
+
+
+# --- setup -------------------------------------------------------------------------------------------------
+class Study:
+    """The default study's E.FE inputs and OCP settings, as the pipeline builds them."""
+
+    def __init__(self):
+        self.config = load_config(REPO_ROOT / "config" / "config.yaml")
+        kin = REPO_ROOT / "results" / "kinematics" / self.config["study"]
+        files = [kin / TASK / f for f in ("kinematics.csv", "torques.csv", "thorax_pose.csv")]
+        model_json = kin / "calibration" / self.config["subject"]["id"] / "model.json"
+        missing = [str(p) for p in files + [model_json] if not p.exists()]
+        if missing:
+            raise SystemExit(f"missing {', '.join(missing)}: run `make reproduce` first")
+        self.model = Model.from_json(model_json)
+        self.data = TaskData.from_files(*map(str, files), self.model.coordinate_names,
+                                        self.config["recordings"]["lab_up_axis"],
+                                        self.config["dynamics"]["gravity_m_s2"])
+
+    def variant(self, cost: str) -> str:
+        return "aom" if cost == "aom" else f"amm-{cost}"
+
+    def settings(self, cost: str, n_intervals: int, ipopt: dict | None = None, **kw) -> OCPSettings:
+        """The pipeline's settings for the cost; `ipopt` replaces the config's options (on our defaults)."""
+        solver_cfg = {k: v for k, v in self.config["ocp"].items() if k not in ("study_weights", "points_per_job")}
+        s = solver_settings(self.variant(cost), {**solver_cfg, "n_intervals": n_intervals}, self.config["muscles"])
+        return replace(s, ipopt={**s.ipopt, **(ipopt or {})}, **kw)
+
+    def weights(self, cost: str) -> tuple[float, float, float]:
+        w = self.config["ocp"]["study_weights"][self.variant(cost)]
+        return w["p_T"], w["p_Q"], w["p_Mu"]
+
+    def ocp(self, cost: str, n_intervals: int, ipopt: dict | None = None, **kw) -> OCP:
+        return OCP(self.model, self.data, self.settings(cost, n_intervals, ipopt, **kw))
+
+
+def forces(ocp: OCP, w) -> np.ndarray:
+    """Muscle forces (AMM) or joint torques (AOM), (n, N): the piecewise-constant controls."""
+    U = ocp.unpack(w)["U"]
+    return U[ocp.n:] if ocp.muscles else U[:ocp.n]
+
+
+def differences(ocp: OCP, w, ref) -> tuple[float, float]:
+    """max |dF| (N, or N·m for the AOM) and max |dq| (rad) between two solutions of the same NLP."""
+    a, b = ocp.unpack(w), ocp.unpack(ref)
+    dF = np.abs(forces(ocp, w) - forces(ocp, ref)).max()
+    return float(dF), float(np.abs(a["XC"][:ocp.n] - b["XC"][:ocp.n]).max())
+
+
+def timed_solves(ocp: OCP, weights, repeat: int, **kw):
+    sols = [ocp.solve(*weights, **kw) for _ in range(repeat)]
+    return sols[-1], statistics.median(s.wall_s for s in sols)
+
+
+def table(title: str, header: list[str], rows: list[list]) -> None:
+    widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) for i, h in enumerate(header)]
+    print(f"\n## {title}")
+    print("  ".join(f"{h:>{w}}" for h, w in zip(header, widths)))
+    for r in rows:
+        print("  ".join(f"{v!s:>{w}}" for v, w in zip(r, widths)), flush=True)
+
+
+# --- sections ----------------------------------------------------------------------------------------------
+def derivatives(study: Study, args) -> None:
+    """Build and per-call costs of each way of making the derivatives, on the same NLP and options."""
+    cost, N = "cr", args.intervals
+    cold_cache = tempfile.mkdtemp(prefix="exomuscle-cache-")
+    ways = [("structured, compiled (cold cache)", dict(cache_dir=cold_cache)),
+            ("structured, compiled (cached)", dict(cache_dir=cold_cache)),
+            ("structured, CasADi VM", dict(codegen=False))]
+    if not args.no_plain:
+        ways += [("plain nlpsol, expand=True", dict(derivatives="plain", expand=True)),
+                 ("plain nlpsol, expand=False", dict(derivatives="plain", expand=False))]
+    rows, reference = [], None
+    for label, kw in ways:
+        ocp = study.ocp(cost, N, **kw)
+        sol, solve_s = timed_solves(ocp, study.weights(cost), 1 if "plain" in label else args.repeat)
+        st = sol.solver_stats
+        per_call = {k: 1e3 * st[f"t_wall_nlp_{k}"] / max(st[f"n_call_nlp_{k}"], 1) for k in ("hess_l", "jac_g")}
+        reference = sol.w if reference is None else reference
+        dF, dq = differences(ocp, sol.w, reference)
+        rows.append([label, f"{ocp.build_s:.2f}", f"{per_call['hess_l']:.1f}", f"{per_call['jac_g']:.1f}",
+                     f"{solve_s:.2f}", sol.iterations, f"{dF:.1e}", sol.status])
+    table(f"derivatives: E.FE, AMM-Cr, N={N}, study weights (solve s: median of {args.repeat}, plain: 1 solve)",
+          ["derivatives", "build s", "hess ms/call", "jac ms/call", "solve s", "iter", "max|dF| N", "status"], rows)
+
+
+def options(study: Study, args) -> None:
+    for cost in args.costs:
+        ocp = study.ocp(cost, args.intervals, REFERENCE)
+        ref = ocp.solve(*study.weights(cost))
+        ref_obj = float(np.dot(np.asarray(ocp.terms_fn(ref.w)).ravel(), study.weights(cost)))
+        rows = [["reference: previous + tol 1e-9", ref.iterations, f"{ref.wall_s:.2f}", "0", "0", f"{ref_obj:.6g}",
+                 ref.status]]
+        for label, ipopt in OPTION_SETS.items():
+            ocp = study.ocp(cost, args.intervals, ipopt)
+            sol, solve_s = timed_solves(ocp, study.weights(cost), args.repeat)
+            dF, dq = differences(ocp, sol.w, ref.w)
+            obj = float(np.dot(np.asarray(ocp.terms_fn(sol.w)).ravel(), study.weights(cost)))
+            rows.append([label, sol.iterations, f"{solve_s:.2f}", f"{dF:.3g}", f"{dq:.2g}", f"{obj:.6g}", sol.status])
+        table(f"options: E.FE, {study.variant(cost)}, N={args.intervals}, study weights, tol 1e-6 unless said "
+              f"(solve s: median of {args.repeat}; dF, dq against the reference)",
+              ["IPOPT options", "iter", "solve s", "max|dF|", "max|dq| rad", "objective", "status"], rows)
+
+
+def warm(study: Study, args) -> None:
+    for cost in args.costs:
+        weights = study.weights(cost)
+        tight = study.ocp(cost, args.intervals, {"tol": 1e-9}).solve(*weights)
+        rows = []
+        for tol in (1e-6, 1e-8):
+            ocp = study.ocp(cost, args.intervals, {"tol": tol})
+            cold, cold_s = timed_solves(ocp, weights, args.repeat)
+            rows.append([f"{tol:g}", "cold (study's initial guess)", "-", cold.iterations, f"{cold_s:.2f}",
+                         f"{differences(ocp, cold.w, tight.w)[0]:.3g}", cold.status])
+            for i, factor in [(0, 1.5), (1, 1.5), (2, 1.5), (0, 1 / 1.5), (2, 1 / 1.5)]:
+                if cost == "aom" and i == 2:
+                    continue
+                neighbour = list(weights)
+                neighbour[i] *= factor
+                start = ocp.solve(*neighbour)
+                for kind, ws in [("primal-dual", start.primal_dual), ("primal", {"x": start.primal_dual["x"]})]:
+                    sol, solve_s = timed_solves(ocp, weights, args.repeat, warm_start=ws)
+                    rows.append([f"{tol:g}", f"{kind} from {'p_T p_Q p_Mu'.split()[i]} x{factor:.2f}",
+                                 start.iterations, sol.iterations, f"{solve_s:.2f}",
+                                 f"{differences(ocp, sol.w, tight.w)[0]:.3g}", sol.status])
+        table(f"warm start: E.FE, {study.variant(cost)}, N={args.intervals}; max|dF| against a tol 1e-9 cold solve",
+              ["tol", "start", "neighbour iter", "iter", "solve s", "max|dF| N", "status"], rows)
+
+
+def intervals(study: Study, args) -> None:
+    for cost in args.costs:
+        sols = {}
+        for N in sorted(args.grids):
+            ocp = study.ocp(cost, N, {"tol": 1e-9})
+            t0 = time.perf_counter()
+            sol = ocp.solve(*study.weights(cost))
+            mid = 0.5 * (ocp.t_nodes[:-1] + ocp.t_nodes[1:])
+            sols[N] = (ocp, sol, mid, forces(ocp, sol.w), time.perf_counter() - t0,
+                       float(np.dot(np.asarray(ocp.terms_fn(sol.w)).ravel(), study.weights(cost))))
+        finest = max(sols)
+        ocp_f, _, mid_f, F_f, _, _ = sols[finest]
+        T = np.linspace(ocp_f.t_nodes[0], ocp_f.t_nodes[-1], 2001)
+        ref = np.stack([np.interp(T, mid_f, f) for f in F_f])
+        # forces as % of F_max; the arm-only model's joint torques as % of each coordinate's peak torque
+        scale = ocp_f.fmax[:, None] if ocp_f.muscles else np.abs(ref).max(axis=1, keepdims=True)
+        names = list(MUSCLES) if ocp_f.muscles else ocp_f.names
+        rows = []
+        for N, (ocp, sol, mid, F, wall, objective) in sols.items():
+            diff = np.abs(np.stack([np.interp(T, mid, f) for f in F]) - ref)
+            worst = int(np.argmax(diff.max(axis=1)))
+            rows.append([N, ocp.nlp_size[0], sol.iterations, f"{wall:.2f}", f"{objective:.5g}", f"{diff.max():.1f}",
+                         f"{100 * (diff / scale).max():.1f}", f"{np.sqrt((diff ** 2).mean()):.1f}", names[worst],
+                         sol.status])
+        u, pct = ("N", "% F_max") if ocp_f.muscles else ("N·m", "% peak")
+        what = "muscle forces" if ocp_f.muscles else "joint torques"
+        table(f"intervals: E.FE, {study.variant(cost)}, tol 1e-9; {what} against N={finest}",
+              ["N", "variables", "iter", "solve s", "objective", f"max|dF| {u}", f"max|dF| {pct}", f"rms|dF| {u}",
+               "worst", "status"],
+              rows)
+
+
+def design(study: Study, args) -> None:
+    """The new defaults against the previous options over the study's design space (its final FCD)."""
+    for cost in args.costs:
+        if cost not in DESIGN_TABLES:
+            continue
+        points = pd.read_csv(REPO_ROOT / "tests" / "data" / DESIGN_TABLES[cost], comment="#")
+        points = points.drop_duplicates(["p_T", "p_Q", "p_Mu"])
+        new, old = study.ocp(cost, args.intervals), study.ocp(cost, args.intervals, PREVIOUS)
+        tight = study.ocp(cost, args.intervals, REFERENCE)
+        rows = []
+        for r in points.itertuples():
+            w = (r.p_T, r.p_Q, r.p_Mu)
+            a, b, ref = new.solve(*w), old.solve(*w), tight.solve(*w)
+            obj = [float(np.dot(np.asarray(new.terms_fn(s.w)).ravel(), w)) for s in (a, b, ref)]
+            rows.append([r.run, f"{r.p_T:g}", f"{r.p_Q:g}", f"{r.p_Mu:g}", b.iterations, a.iterations,
+                         f"{b.wall_s:.2f}", f"{a.wall_s:.2f}", f"{differences(new, b.w, ref.w)[0]:.3g}",
+                         f"{differences(new, a.w, ref.w)[0]:.3g}", f"{obj[1] / obj[2] - 1:.1e}",
+                         f"{obj[0] / obj[2] - 1:.1e}", f"{a.status if a.status == b.status else a.status + '/' + b.status}"])
+        table(f"design points: E.FE, {study.variant(cost)}, N={args.intervals}, the study's final FCD; previous options "
+              "-> our defaults; max|dF| and objective against a tol 1e-9 solve with the previous options",
+              ["run", "p_T", "p_Q", "p_Mu", "iter prev", "iter new", "s prev", "s new", "max|dF| prev",
+               "max|dF| new", "d obj prev", "d obj new", "status"], rows)
+
+
+SECTIONS = {"derivatives": derivatives, "options": options, "warm": warm, "intervals": intervals, "design": design}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sections", nargs="+", default=["derivatives", "options", "warm", "intervals"],
+                        choices=list(SECTIONS))
+    parser.add_argument("--costs", nargs="+", default=["cr", "fo", "wen"], choices=["aom", "cr", "fo", "wen"])
+    parser.add_argument("--intervals", type=int, default=50)
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--grids", nargs="+", type=int, default=[10, 20, 30, 50, 80, 120, 160, 250])
+    parser.add_argument("--no-plain", action="store_true", help="skip nlpsol's own derivatives (20 s build)")
+    args = parser.parse_args()
+    print(f"# OCP levers: E.FE of the default study; IPOPT + MUMPS (sequential), linear algebra on 1 thread "
+          f"(OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']})")
+    study = Study()
+    for name in args.sections:
+        SECTIONS[name](study, args)
+
+
+if __name__ == "__main__":
+    main()

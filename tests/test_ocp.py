@@ -1,0 +1,136 @@
+"""The optimal control problem on a short, exactly known E.FE motion: physics and optimality checks.
+
+The motion is the synthetic generator's own E.FE trajectory (no noise), its torques from inverse dynamics, so
+every quantity the OCP should reproduce is known exactly.
+"""
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+from exomuscle.dynamics import inverse_dynamics, smooth_kinematics
+from exomuscle.muscles.definition import MUSCLES
+from exomuscle.ocp.costs import smooth_cbrt
+from exomuscle.ocp.problem import OCP, OCPSettings, TaskData
+from exomuscle.ocp.results import muscle_elbow_torque, responses
+from exomuscle.synthetic import joint_trajectory
+
+G = np.array([0.0, -9.81, 0.0])
+TIGHT = {"tol": 1e-10, "max_iter": 500}
+
+
+@pytest.fixture(scope="module")
+def efe_data(model, sym):
+    """0.6-1.4 s of the E.FE flexion, with consistent q, q̇, q̈ and its inverse-dynamics torques."""
+    t, q = joint_trajectory(model, "efe", 100.0)
+    q, qd, qdd = smooth_kinematics(t, q, 20.0, 2)
+    keep = (t >= 0.6) & (t <= 1.4)
+    t, q, qd, qdd = t[keep], q[keep], qd[keep], qdd[keep]
+    tau = inverse_dynamics(sym, q, qd, qdd, G)
+    return TaskData(t, q, qd, qdd, tau, np.tile(G, (t.size, 1)), model.coordinate_names)
+
+
+@pytest.fixture(scope="module")
+def aom_solution(model, efe_data):
+    ocp = OCP(model, efe_data, OCPSettings(model="aom", n_intervals=20, ipopt=TIGHT))
+    return ocp, ocp.solve(1e6, 1e-6)
+
+
+@pytest.fixture(scope="module")
+def amm_solution(model, efe_data):
+    ocp = OCP(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=20, ipopt=TIGHT))
+    return ocp, ocp.solve(7.3e3, 1.5e-5, 8.9e-9)
+
+
+@pytest.fixture(scope="module")
+def amm_euler(model, efe_data):
+    """Degree-1 Radau (one point per interval), where the controls' optimality is exactly the static problem."""
+    ocp = OCP(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=10, degree=1, ipopt=TIGHT))
+    return ocp, ocp.solve(7.3e3, 1.5e-5, 8.9e-9)
+
+
+def test_aom_with_large_tracking_weight_reproduces_inverse_dynamics(aom_solution):
+    ocp, sol = aom_solution
+    assert sol.success, sol.status
+    U = ocp.unpack(sol.w)["U"]
+    # piecewise-constant torques can only match the interval means of the inverse-dynamics torque
+    fine = ocp.t_nodes[:-1, None] + ocp.h * (np.arange(20) + 0.5)[None] / 20
+    mid = ocp.data.at(fine.ravel())["tau"].reshape(fine.shape[0], 20, -1).mean(axis=1).T
+    elbow = ocp.names.index("elbow_flexion")
+    scale = np.sqrt(np.mean(mid[elbow] ** 2))
+    assert np.sqrt(np.mean((U[elbow] - mid[elbow]) ** 2)) < 0.005 * scale
+    # every coordinate within 6 %: the discretisation error of piecewise-constant torques (O(h²)), largest on
+    # the light shoulder-girdle bodies and in the first interval, which starts from the identified state
+    err = np.sqrt(np.mean((U - mid) ** 2, axis=1)) / np.sqrt(np.mean(mid**2, axis=1))
+    assert err.max() < 0.06
+    assert responses(ocp, sol)["rmse_traj_mm"] < 0.1
+
+
+def test_amm_muscles_produce_the_elbow_torque(amm_solution):
+    """With the study's weights (Table 4.13) the muscles, not the joint, carry the elbow torque."""
+    ocp, sol = amm_solution
+    assert sol.success, sol.status
+    r = responses(ocp, sol)
+    assert r["rrmse_q_pct"] < 5.0
+    tau_elbow = ocp.ref["tau"][:, ocp.elbow]
+    assert r["residual_elbow_torque_rms_nm"] < 0.05 * np.sqrt(np.mean(tau_elbow**2))
+    U = ocp.unpack(sol.w)["U"]
+    assert (U[ocp.n:] >= -1e-8).all() and (U[ocp.n:] <= ocp.fmax[:, None] + 1e-6).all()
+
+
+def test_crowninshield_forces_match_a_static_optimisation(amm_euler):
+    """At one instant, with the states fixed, (Q_H, F) must minimise p_Q Σβ Q² + p_Mu Cr(F) subject to
+    Q + Dᵀ F = ID(q, q̇, q̈): solve that with scipy and compare."""
+    ocp, sol = amm_euler
+    parts = ocp.unpack(sol.w)
+    k = 5
+    q, v, a = parts["XC"][: ocp.n, k], parts["XC"][ocp.n:, k], parts["A"][:, k]
+    tau = np.asarray(ocp.sym.inverse_dynamics(q, v, a, ocp.ref["gravity"][k])).ravel()
+    D = np.asarray(ocp.geometry.moment_arms(q))  # (7, 12)
+    beta = np.ones(ocp.n)
+    beta[ocp.elbow] = ocp.s.beta_elbow
+    p_T, p_Q, p_Mu = sol.weights
+    scale = ocp.fmax
+
+    def cost(x):
+        F = x * scale
+        Q = tau - D.T @ F
+        return 1e4 * (p_Q * np.sum(beta * Q**2) + p_Mu * np.sqrt(np.sum((F / ocp.pcsa) ** 2)))
+
+    res = minimize(cost, np.full(7, 0.05), method="L-BFGS-B", bounds=[(0, 1)] * 7,
+                   options={"ftol": 1e-15, "gtol": 1e-12, "maxiter": 5000})
+    F_static = res.x * scale
+    F_ocp = parts["U"][ocp.n:, k]
+    assert F_ocp == pytest.approx(F_static, abs=0.01 * scale.max())
+    assert cost(F_ocp / scale) == pytest.approx(res.fun, rel=1e-4)
+
+
+def test_muscle_elbow_torque_is_moment_arms_times_forces(amm_euler):
+    ocp, sol = amm_euler
+    tau, d = muscle_elbow_torque(ocp, sol)
+    F = ocp.unpack(sol.w)["U"][ocp.n:]
+    assert tau[3] == pytest.approx(d[3] @ F[:, 3])
+    assert d.shape == (ocp.s.n_intervals * ocp.s.degree, len(MUSCLES))
+
+
+def test_objective_terms_on_a_hand_computed_trajectory(model, efe_data):
+    """Offset q by δ on one coordinate, hold Q_H at c and F at 0: T = δ²·t, Q = β c²·t, Fo = 7 x_s²·t."""
+    ocp = OCP(model, efe_data, OCPSettings(model="amm", cost="fo", n_intervals=4))
+    parts = ocp.unpack(ocp.initial_guess())
+    delta, c = 0.01, 2.0
+    parts["X"][ocp.elbow] += delta
+    parts["XC"][ocp.elbow] += delta
+    parts["U"][:] = 0.0
+    parts["U"][ocp.elbow] = c
+    T, Q, Mu = np.asarray(ocp.terms_fn(ocp.pack(**parts))).ravel()
+    duration = ocp.t_nodes[-1] - ocp.t_nodes[0]
+    assert T == pytest.approx(delta**2 * duration, rel=1e-9)
+    assert Q == pytest.approx(ocp.s.beta_elbow * c**2 * duration, rel=1e-12)
+    assert Mu == pytest.approx(len(MUSCLES) * 0.125**2 * duration, rel=1e-12)
+
+
+def test_smooth_cube_root_is_odd_and_exact_away_from_zero():
+    s = np.array([-8.0, -1e-6, 0.0, 1e-6, 27.0, 1e12])
+    y = np.asarray(smooth_cbrt(s, 1e-3), dtype=float).ravel()
+    assert y[0] == pytest.approx(-2.0, rel=1e-6) and y[4] == pytest.approx(3.0, rel=1e-6)
+    assert y[5] == pytest.approx(1e4, rel=1e-9)
+    assert y[2] == 0.0 and y[1] == pytest.approx(-y[3])

@@ -1,0 +1,111 @@
+"""The OCP's hand-assembled derivatives against CasADi's automatic ones, and the fast path against the plain one.
+
+The structured path (`OCPSettings(derivatives="structured")`) builds the Lagrangian Hessian, the constraint
+Jacobian and the objective gradient from one collocation point mapped over the grid; the plain path lets nlpsol
+differentiate the whole NLP. On a 3-interval grid both are cheap, so every entry can be compared.
+"""
+import casadi as ca
+import numpy as np
+import pytest
+
+from exomuscle.dynamics import inverse_dynamics, smooth_kinematics
+from exomuscle.ocp.problem import OCP, OCPSettings, TaskData
+from exomuscle.synthetic import joint_trajectory
+
+G = np.array([0.0, -9.81, 0.0])
+VARIANTS = [("aom", "cr", "inverse_dynamics"), ("amm", "cr", "inverse_dynamics"), ("amm", "fo", "inverse_dynamics"),
+            ("amm", "wen", "inverse_dynamics"), ("amm", "wen", "control")]
+WEIGHTS = {"aom": (6.3e3, 1.6e-5, 0.0), "cr": (7.3e3, 1.5e-5, 8.9e-9), "fo": (7.8e3, 4.1e-5, 8.0e-4),
+           "wen": (6.8e3, 3.4e-5, 9.9e-9)}
+
+
+@pytest.fixture(scope="module")
+def efe_data(model, sym):
+    """0.6-1.4 s of the synthetic E.FE flexion with its inverse-dynamics torques."""
+    t, q = joint_trajectory(model, "efe", 100.0)
+    q, qd, qdd = smooth_kinematics(t, q, 20.0, 2)
+    keep = (t >= 0.6) & (t <= 1.4)
+    t, q, qd, qdd = t[keep], q[keep], qd[keep], qdd[keep]
+    return TaskData(t, q, qd, qdd, inverse_dynamics(sym, q, qd, qdd, G), np.tile(G, (t.size, 1)),
+                    model.coordinate_names)
+
+
+def settings(model_name, cost, wen_torque="inverse_dynamics", **kw):
+    return OCPSettings(model=model_name, cost=cost, n_intervals=3, wen_torque=wen_torque, **kw)
+
+
+def automatic_derivatives(ocp: OCP) -> dict[str, ca.Function]:
+    """CasADi's own derivatives of the plain NLP, in nlpsol's conventions."""
+    x, p, f, g = (ocp._nlp[k] for k in ("x", "p", "f", "g"))
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.shape[0])
+    return {"grad_f": ca.Function("grad_f", [x, p], [f, ca.gradient(f, x)]),
+            "jac_g": ca.Function("jac_g", [x, p], [g, ca.jacobian(g, x)]),
+            "hess_lag": ca.Function("hess_lag", [x, p, lam_f, lam_g],
+                                    [ca.triu(ca.hessian(lam_f * f + ca.dot(lam_g, g), x)[0])])}
+
+
+def relative_error(a, b) -> float:
+    a, b = np.asarray(ca.densify(ca.DM(a))), np.asarray(ca.densify(ca.DM(b)))
+    return float(np.abs(a - b).max() / max(np.abs(b).max(), 1e-300))
+
+
+def random_point(ocp: OCP, rng):
+    """A perturbed initial guess, positive weights, and random multipliers."""
+    x = ocp.initial_guess() * (1 + 0.2 * rng.standard_normal(ocp.nlp_size[0])) + 0.01 * rng.standard_normal(
+        ocp.nlp_size[0])
+    p = np.array([7e3, 2e-5, 1e-8 if ocp.s.cost != "fo" else 1e-3]) * rng.uniform(0.5, 2, 3)
+    return x, p, rng.uniform(0.5, 2), rng.standard_normal(ocp.nlp_size[1])
+
+
+@pytest.mark.parametrize("model_name,cost,wen_torque", VARIANTS)
+def test_structured_derivatives_equal_casadis(model, efe_data, rng, model_name, cost, wen_torque):
+    fast = OCP(model, efe_data, settings(model_name, cost, wen_torque, codegen=False))
+    plain = OCP(model, efe_data, settings(model_name, cost, wen_torque, derivatives="plain"))
+    assert fast.nlp_size == plain.nlp_size
+    auto = automatic_derivatives(plain)
+    ours = fast.derivative_fns
+    assert ours["hess_lag"].sparsity_out(0).is_triu()
+    for _ in range(3):
+        x, p, lam_f, lam_g = random_point(fast, rng)
+        assert relative_error(ours["hess_lag"](x, p, lam_f, lam_g), auto["hess_lag"](x, p, lam_f, lam_g)) < 1e-8
+        for name in ("jac_g", "grad_f"):
+            for a, b in zip(ours[name](x, p), auto[name](x, p)):
+                assert relative_error(a, b) < 1e-8, name
+        assert relative_error(fast.terms_fn(x), plain.terms_fn(x)) < 1e-12
+
+
+def test_compiled_point_functions_match_the_virtual_machine(model, efe_data, rng):
+    """Compiled (cached) C and CasADi's VM evaluate the same instructions: equal to rounding."""
+    compiled = OCP(model, efe_data, settings("amm", "cr"))
+    vm = OCP(model, efe_data, settings("amm", "cr", codegen=False))
+    x, p, lam_f, lam_g = random_point(vm, rng)
+    a, b = compiled.derivative_fns, vm.derivative_fns
+    assert relative_error(a["hess_lag"](x, p, lam_f, lam_g), b["hess_lag"](x, p, lam_f, lam_g)) < 1e-13
+    for name in ("jac_g", "grad_f"):
+        for u, v in zip(a[name](x, p), b[name](x, p)):
+            assert relative_error(u, v) < 1e-13
+
+
+@pytest.mark.parametrize("model_name,cost", [("aom", "cr"), ("amm", "cr"), ("amm", "fo")])
+def test_fast_solve_equals_the_plain_expanded_solve(model, efe_data, model_name, cost):
+    """Same NLP, same IPOPT options: the same iterates, hence the same solution and iteration count."""
+    ipopt = {"tol": 1e-8}
+    fast = OCP(model, efe_data, settings(model_name, cost, codegen=False, ipopt=ipopt))
+    plain = OCP(model, efe_data, settings(model_name, cost, derivatives="plain", expand=True, ipopt=ipopt))
+    weights = WEIGHTS[model_name if model_name == "aom" else cost]
+    a, b = fast.solve(*weights), plain.solve(*weights)
+    assert a.success and b.success, (a.status, b.status)
+    assert abs(a.iterations - b.iterations) <= 1
+    ua, ub = fast.unpack(a.w), plain.unpack(b.w)
+    scale = np.maximum(np.abs(ub["U"]).max(axis=1, keepdims=True), 1.0)
+    assert np.abs((ua["U"] - ub["U"]) / scale).max() < 1e-6
+    assert np.abs(ua["XC"] - ub["XC"]).max() < 1e-7
+
+
+def test_warm_start_from_the_solution_converges_at_once(model, efe_data):
+    """primal_dual is a complete warm start: from the solution itself, IPOPT stops within a few iterations."""
+    ocp = OCP(model, efe_data, settings("amm", "cr", codegen=False, ipopt={"tol": 1e-8}))
+    cold = ocp.solve(*WEIGHTS["cr"])
+    warm = ocp.solve(*WEIGHTS["cr"], warm_start=cold.primal_dual)
+    assert warm.success and warm.iterations <= 3
+    assert np.abs(ocp.unpack(warm.w)["U"] - ocp.unpack(cold.w)["U"]).max() < 1e-3
