@@ -237,9 +237,9 @@ def design(study: Study, args) -> None:
             rows.append([r.run, f"{r.p_T:g}", f"{r.p_Q:g}", f"{r.p_Mu:g}", b.iterations, a.iterations,
                          f"{b.wall_s:.2f}", f"{a.wall_s:.2f}", f"{differences(new, b.w, ref.w)[0]:.3g}",
                          f"{differences(new, a.w, ref.w)[0]:.3g}", f"{obj[1] / obj[2] - 1:.1e}",
-                         f"{obj[0] / obj[2] - 1:.1e}", f"{a.status if a.status == b.status else a.status + '/' + b.status}"])
-        table(f"design points: E.FE, {study.variant(cost)}, N={args.intervals}, the study's final FCD; previous options "
-              "-> our defaults; max|dF| and objective against a tol 1e-9 solve with the previous options",
+                         f"{obj[0] / obj[2] - 1:.1e}", a.status if a.status == b.status else f"{a.status}/{b.status}"])
+        table(f"design points: E.FE, {study.variant(cost)}, N={args.intervals}, the study's final FCD; previous "
+              "options -> our defaults; max|dF| and objective against a tol 1e-9 solve with the previous options",
               ["run", "p_T", "p_Q", "p_Mu", "iter prev", "iter new", "s prev", "s new", "max|dF| prev",
                "max|dF| new", "d obj prev", "d obj new", "status"], rows)
 

@@ -24,7 +24,6 @@ import json  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
-from pathlib import Path  # noqa: E402
 
 from exomuscle.config import load_config  # noqa: E402
 from exomuscle.paths import REPO_ROOT  # noqa: E402

@@ -38,6 +38,23 @@ def rng():
     return np.random.default_rng(12345)
 
 
+@pytest.fixture(scope="session")
+def efe_data(model, sym):
+    """0.6-1.4 s of the synthetic E.FE flexion (no noise), with consistent q, q̇, q̈ and its inverse-dynamics
+    torques: an exactly known motion for the optimal control tests."""
+    from exomuscle.dynamics import inverse_dynamics, smooth_kinematics
+    from exomuscle.ocp.problem import TaskData
+    from exomuscle.synthetic import joint_trajectory
+
+    gravity = np.array([0.0, -9.81, 0.0])
+    t, q = joint_trajectory(model, "efe", 100.0)
+    q, qd, qdd = smooth_kinematics(t, q, 20.0, 2)
+    keep = (t >= 0.6) & (t <= 1.4)
+    t, q, qd, qdd = t[keep], q[keep], qd[keep], qdd[keep]
+    tau = inverse_dynamics(sym, q, qd, qdd, gravity)
+    return TaskData(t, q, qd, qdd, tau, np.tile(gravity, (t.size, 1)), model.coordinate_names)
+
+
 def random_configuration(model, rng):
     """A random q well inside the joint limits."""
     lo, hi = model.lower, model.upper

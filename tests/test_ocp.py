@@ -7,26 +7,12 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
-from exomuscle.dynamics import inverse_dynamics, smooth_kinematics
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.ocp.costs import smooth_cbrt
-from exomuscle.ocp.problem import OCP, OCPSettings, TaskData
+from exomuscle.ocp.problem import OCP, OCPSettings
 from exomuscle.ocp.results import muscle_elbow_torque, responses
-from exomuscle.synthetic import joint_trajectory
 
-G = np.array([0.0, -9.81, 0.0])
 TIGHT = {"tol": 1e-10, "max_iter": 500}
-
-
-@pytest.fixture(scope="module")
-def efe_data(model, sym):
-    """0.6-1.4 s of the E.FE flexion, with consistent q, q̇, q̈ and its inverse-dynamics torques."""
-    t, q = joint_trajectory(model, "efe", 100.0)
-    q, qd, qdd = smooth_kinematics(t, q, 20.0, 2)
-    keep = (t >= 0.6) & (t <= 1.4)
-    t, q, qd, qdd = t[keep], q[keep], qd[keep], qdd[keep]
-    tau = inverse_dynamics(sym, q, qd, qdd, G)
-    return TaskData(t, q, qd, qdd, tau, np.tile(G, (t.size, 1)), model.coordinate_names)
 
 
 @pytest.fixture(scope="module")

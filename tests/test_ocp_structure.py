@@ -8,26 +8,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from exomuscle.dynamics import inverse_dynamics, smooth_kinematics
-from exomuscle.ocp.problem import OCP, OCPSettings, TaskData
-from exomuscle.synthetic import joint_trajectory
+from exomuscle.ocp.problem import OCP, OCPSettings
 
-G = np.array([0.0, -9.81, 0.0])
 VARIANTS = [("aom", "cr", "inverse_dynamics"), ("amm", "cr", "inverse_dynamics"), ("amm", "fo", "inverse_dynamics"),
             ("amm", "wen", "inverse_dynamics"), ("amm", "wen", "control")]
 WEIGHTS = {"aom": (6.3e3, 1.6e-5, 0.0), "cr": (7.3e3, 1.5e-5, 8.9e-9), "fo": (7.8e3, 4.1e-5, 8.0e-4),
            "wen": (6.8e3, 3.4e-5, 9.9e-9)}
-
-
-@pytest.fixture(scope="module")
-def efe_data(model, sym):
-    """0.6-1.4 s of the synthetic E.FE flexion with its inverse-dynamics torques."""
-    t, q = joint_trajectory(model, "efe", 100.0)
-    q, qd, qdd = smooth_kinematics(t, q, 20.0, 2)
-    keep = (t >= 0.6) & (t <= 1.4)
-    t, q, qd, qdd = t[keep], q[keep], qd[keep], qdd[keep]
-    return TaskData(t, q, qd, qdd, inverse_dynamics(sym, q, qd, qdd, G), np.tile(G, (t.size, 1)),
-                    model.coordinate_names)
 
 
 def settings(model_name, cost, wen_torque="inverse_dynamics", **kw):

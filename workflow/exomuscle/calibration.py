@@ -197,15 +197,23 @@ def _present(names, data):
     return [n for n in names if n in data.names and np.isfinite(data.marker(n)).all(axis=1).mean() > 0.5]
 
 
+def _functional_pair(method, label: str, model: Model, functional: MarkerData, static: MarkerData, parent: str,
+                     child: str):
+    """Run SCoRE or SARA on the parent and child markers of the functional trial; also return the pose of the
+    parent's technical frame in the static trial, which carries the result into the bone frames."""
+    on = {b: _present([n for n, m in model.markers.items() if m.body == b], functional) for b in (parent, child)}
+    if len(on[parent]) < 3 or len(on[child]) < 3:
+        raise NotIdentifiable(f"{functional.source}: {label} needs 3 {parent} and 3 {child} markers, has "
+                              f"{on[parent]}, {on[child]}")
+    Rp, pp, local_p = _cluster(functional, on[parent])
+    Rc, pc, _ = _cluster(functional, on[child])
+    res = method(Rp, pp, Rc, pc)
+    Rs, ps = _technical_to_static(local_p, mean_positions(static, on[parent]))
+    return res, Rs, ps, on[parent], on[child]
+
+
 def _score_report(model: Model, functional: MarkerData, static: MarkerData, q_static) -> dict:
-    scap = _present([n for n, m in model.markers.items() if m.body == "scapula"], functional)
-    hum = _present([n for n, m in model.markers.items() if m.body == "humerus"], functional)
-    if len(scap) < 3 or len(hum) < 3:
-        raise NotIdentifiable(f"{functional.source}: SCoRE needs 3 scapula and 3 humerus markers, has {scap}, {hum}")
-    Rp, pp, local_p = _cluster(functional, scap)
-    Rc, pc, _ = _cluster(functional, hum)
-    res = score(Rp, pp, Rc, pc)
-    Rs, ps = _technical_to_static(local_p, mean_positions(static, scap))
+    res, Rs, ps, scap, hum = _functional_pair(score, "SCoRE", model, functional, static, "scapula", "humerus")
     centre_thorax = Rs @ res.c_parent + ps
     centre_scap = to_local(model, q_static, "scapula", centre_thorax)
     model_gh = np.asarray(model.joint("glenohumeral").location)
@@ -217,14 +225,7 @@ def _score_report(model: Model, functional: MarkerData, static: MarkerData, q_st
 
 
 def _sara_report(model: Model, functional: MarkerData, static: MarkerData, q_static) -> dict:
-    hum = _present([n for n, m in model.markers.items() if m.body == "humerus"], functional)
-    uln = _present([n for n, m in model.markers.items() if m.body == "ulna"], functional)
-    if len(hum) < 3 or len(uln) < 3:
-        raise NotIdentifiable(f"{functional.source}: SARA needs 3 humerus and 3 ulna markers, has {hum}, {uln}")
-    Rp, pp, local_p = _cluster(functional, hum)
-    Rc, pc, _ = _cluster(functional, uln)
-    res = sara(Rp, pp, Rc, pc)
-    Rs, ps = _technical_to_static(local_p, mean_positions(static, hum))
+    res, Rs, ps, hum, uln = _functional_pair(sara, "SARA", model, functional, static, "humerus", "ulna")
     R_h, p_h = body_poses(model, q_static)["humerus"]
     axis = R_h.T @ (Rs @ res.axis_parent)
     point = to_local(model, q_static, "humerus", Rs @ res.point_parent + ps)

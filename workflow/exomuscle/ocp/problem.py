@@ -290,7 +290,7 @@ class OCP:
 
     def initial_guess(self) -> np.ndarray:
         """States from the identified kinematics, Q_H from inverse dynamics, F_M at 1 % of F_max (the study's)."""
-        N, d = self.s.n_intervals, self.s.degree
+        N = self.s.n_intervals
         xn = np.hstack([self.ref_nodes["q"], self.ref_nodes["qd"]]).T
         xc = np.hstack([self.ref["q"], self.ref["qd"]]).T
         a = self.ref["qdd"].T
@@ -312,14 +312,6 @@ class OCP:
             if np.shape(part) != shape:
                 raise ValueError(f"{name} has shape {np.shape(part)}, expected {shape}")
         return np.concatenate([np.asarray(p, float).ravel(order="F") for p in parts])
-
-    def pack(self, X, XC, A, U) -> np.ndarray:
-        """The decision vector of given trajectories: the inverse of `unpack`."""
-        parts = (X, XC, A, U)
-        for part, shape in zip(parts, self._layout):
-            if np.shape(part) != shape:
-                raise ValueError(f"expected shapes {self._layout}, got {[np.shape(p) for p in parts]}")
-        return np.concatenate([np.asarray(p).ravel(order="F") for p in parts])
 
     def solve(self, p_T: float, p_Q: float, p_Mu: float = 0.0, warm_start: dict | None = None) -> "Solution":
         """Solve for the weights from the study's initial guess or from `warm_start`: a Solution's `primal_dual`
