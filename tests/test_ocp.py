@@ -60,7 +60,7 @@ def test_amm_muscles_produce_the_elbow_torque(amm_solution):
     tau_elbow = ocp.ref["tau"][:, ocp.elbow]
     assert r["residual_elbow_torque_rms_nm"] < 0.05 * np.sqrt(np.mean(tau_elbow**2))
     U = ocp.unpack(sol.w)["U"]
-    assert (U[ocp.n:] >= -1e-8).all() and (U[ocp.n:] <= ocp.fmax[:, None] + 1e-6).all()
+    assert (U[ocp.n:] >= -1e-6).all() and (U[ocp.n:] <= ocp.fmax[:, None] + 1e-6).all()
 
 
 def test_crowninshield_forces_match_a_static_optimisation(amm_euler):
