@@ -1,0 +1,53 @@
+"""What the smoothing of Wen's cube root changes: forces, objective and iterations against the smoothing ε.
+
+Wen's cost takes the cube root of a sum of cubes that changes sign; the OCP uses s(s²+ε²)^(-1/3), equal to
+cbrt(s) for |s| ≫ ε. Prints one row per ε: IPOPT status and iterations, the Mu term, RMSE_traj, rRMSE_Q, and the
+largest force difference (N, and % of F_max) against the smallest ε. E.FE of the default study, study weights.
+
+    .venv/bin/python benchmarks/wen_smoothing.py [--eps 1e6 1e9 1e12 1e15]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from exomuscle.config import load_config  # noqa: E402
+from exomuscle.ocp.results import responses  # noqa: E402
+from exomuscle.paths import REPO_ROOT  # noqa: E402
+from exomuscle.stages.ocp import build  # noqa: E402
+from exomuscle.study import task_inputs  # noqa: E402
+
+WEIGHTS = (6.8e3, 3.4e-5, 9.9e-9)  # Table 4.13, AMM-Wen
+
+
+def main(eps: list[float]) -> None:
+    config = load_config(REPO_ROOT / "config" / "config.yaml")
+    inputs = {k: str(REPO_ROOT / v) for k, v in task_inputs(config, config["study"], "efe",
+                                                            root=REPO_ROOT / "results").items()}
+    rows, forces = [], {}
+    for e in sorted(eps):
+        solver = {**config["ocp"], "wen": {**config["ocp"]["wen"], "epsilon": e}}
+        ocp = build(inputs, "amm-wen", solver, config["muscles"], config["recordings"]["lab_up_axis"],
+                    config["dynamics"]["gravity_m_s2"])
+        sol = ocp.solve(*WEIGHTS)
+        r = responses(ocp, sol)
+        forces[e] = ocp.unpack(sol.w)["U"][ocp.n:]
+        rows.append((e, sol.status, sol.iterations, r["objective"]["Mu"], r["rmse_traj_mm"], r["rrmse_q_pct"], ocp.fmax))
+    ref = forces[min(eps)]
+    print("# Wen cube-root smoothing, E.FE, N = %d, weights %s" % (config["ocp"]["n_intervals"], WEIGHTS))
+    print(f"{'epsilon':>10} {'status':>28} {'iter':>5} {'Mu':>12} {'rmse_mm':>8} {'rrmse_q':>8} "
+          f"{'max_dF_N':>9} {'max_dF_pct':>10}")
+    for e, status, it, mu, rmse, rq, fmax in rows:
+        d = np.abs(forces[e] - ref)
+        print(f"{e:>10.0e} {status:>28} {it:>5} {mu:>12.5g} {rmse:>8.3f} {rq:>8.2f} {d.max():>9.3f} "
+              f"{100 * (d / fmax[:, None]).max():>10.3f}")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--eps", type=float, nargs="+", default=[1e6, 1e9, 1e12, 1e15])
+    main(parser.parse_args().eps)
