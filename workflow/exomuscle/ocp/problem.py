@@ -105,16 +105,19 @@ class OCPSettings:
             raise ValueError(f"derivatives {self.derivatives!r} is not one of {DERIVATIVES}")
 
 
-# Measured on E.FE, N=50, against tol=1e-9 solutions (benchmarks/ocp_levers.py): the adaptive barrier update
-# takes 15 iterations instead of 36 (Cr) and 16 instead of 29 (Fo) and lands closer to the tight solution
-# (max |dF| 0.3 N and 1.6 N, against 2.4 N and 30 N for the monotone update at the same tol). Without the
-# matching-based permutation MUMPS factorises the KKT matrix with 40 % fewer operations; a smaller pivot
-# tolerance and memory reserve shave a little more. None of them moves the solution beyond tolerance noise.
+# Measured on E.FE, N=50, against tol=1e-9 solutions (benchmarks/ocp_levers.py, sections options and design):
+# the adaptive barrier update takes 15 iterations instead of 30 (Cr) and 16 instead of 33 (Fo) and lands closer to
+# the tight solution (max |dF| 0.3 N and 1.9 N, against 2.4 N and 30 N for the monotone update at the same tol;
+# over the study's final designs, Tables 4.7-4.8, at most 6 N and 10 N against up to 25 N and 307 N). Without
+# the matching-based permutation MUMPS factorises the KKT matrix with 40 % fewer operations (7.9e7 against 1.3e8);
+# a smaller pivot tolerance and memory reserve shave a little more.
 DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver": "mumps",
                  "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
                  "mumps_mem_percent": 100, "mu_strategy": "adaptive", "sb": "yes"}
-# Wen's cost is not convex (a cube root of a sum of cubes): from the study's initial guess the adaptive update
-# ends in another local minimum (objective 0.0344 against 0.0276), so Wen keeps IPOPT's monotone update.
+# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces): the adaptive update ends in a
+# worse local minimum (objective 0.035 against 0.0281), so Wen keeps the monotone update. Even so, at tol 1e-6
+# where IPOPT stops depends on numerical details (objectives 0.0281-0.0325 for option sets that should not
+# matter, forces up to 370 N apart); only tol <= 1e-8 lands reproducibly on the tight solution.
 COST_IPOPT = {"wen": {"mu_strategy": "monotone"}}
 # A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
 WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
