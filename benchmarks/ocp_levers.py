@@ -9,12 +9,13 @@ first). Linear algebra runs on one thread (OMP_NUM_THREADS=1, set before anythin
   solution moves, max |dF| (N) and max |dq| (rad). The force sharing is flat: newtons can be tolerance noise.
 - warm: a primal-dual (or primal) warm start from a neighbouring design point (one weight x1.5 or /1.5).
 - design: our IPOPT defaults against the previous options over the study's final design (Tables 4.7-4.9).
-- intervals: solutions on N = 10 ... 250 intervals; the forces (piecewise constant, sampled at interval
-  midpoints, interpolated linearly on a common grid) against the finest grid: max and rms |dF|, in N and as a
-  percentage of F_max.
+- intervals: solutions on N = 25 ... 200 intervals, controls at the collocation points or constant per interval;
+  the forces (sampled on a common fine time grid as each NLP defines them) against the finest grid with
+  controls at the collocation points: max and rms |dF|, in N and as a percentage of F_max.
 
     .venv/bin/python benchmarks/ocp_levers.py [--sections derivatives options warm intervals]
-        [--costs cr fo wen] [--intervals 50] [--repeat 3] [--grids 10 20 30 50 80 120 160 250] [--no-plain]
+        [--costs cr fo wen] [--intervals 50] [--repeat 3] [--grids 25 50 100 200]
+        [--controls collocation interval] [--no-plain]
     (--sections also takes design)
 """
 from __future__ import annotations
@@ -27,7 +28,6 @@ os.environ["OPENBLAS_NUM_THREADS"] = "1"
 import argparse  # noqa: E402
 import statistics  # noqa: E402
 import tempfile  # noqa: E402
-import time  # noqa: E402
 from dataclasses import replace  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -37,6 +37,7 @@ from exomuscle.config import load_config  # noqa: E402
 from exomuscle.model.definition import Model  # noqa: E402
 from exomuscle.muscles.definition import MUSCLES  # noqa: E402
 from exomuscle.ocp.problem import OCP, OCPSettings, TaskData  # noqa: E402
+from exomuscle.ocp.results import responses  # noqa: E402
 from exomuscle.paths import REPO_ROOT  # noqa: E402
 from exomuscle.stages.ocp import solver_settings  # noqa: E402
 
@@ -124,9 +125,9 @@ def table(title: str, header: list[str], rows: list[list]) -> None:
 def derivatives(study: Study, args) -> None:
     """Build and per-call costs of each way of making the derivatives, on the same NLP and options."""
     cost, N = "cr", args.intervals
-    cold_cache = tempfile.mkdtemp(prefix="exomuscle-cache-")
-    ways = [("structured, compiled (cold cache)", dict(cache_dir=cold_cache)),
-            ("structured, compiled (cached)", dict(cache_dir=cold_cache)),
+    cold = tempfile.TemporaryDirectory(prefix="exomuscle-cache-")  # removed at exit
+    ways = [("structured, compiled (cold cache)", dict(cache_dir=cold.name)),
+            ("structured, compiled (cached)", dict(cache_dir=cold.name)),
             ("structured, CasADi VM", dict(codegen=False))]
     if not args.no_plain:
         ways += [("plain nlpsol, expand=True", dict(derivatives="plain", expand=True)),
@@ -188,36 +189,46 @@ def warm(study: Study, args) -> None:
               ["tol", "start", "neighbour iter", "iter", "solve s", "max|dF| N", "status"], rows)
 
 
+def sampled(ocp: OCP, F: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """Controls (rows) at times T as the NLP defines them: the interval's constant, or linear between the
+    collocation points (held before the first)."""
+    if ocp.s.controls == "interval":
+        k = np.clip(np.searchsorted(ocp.t_nodes, T, side="right") - 1, 0, ocp.s.n_intervals - 1)
+        return F[:, k]
+    return np.stack([np.interp(T, ocp.control_times(), f) for f in F])
+
+
 def intervals(study: Study, args) -> None:
+    """Each control placement on N = grids, against the finest grid with controls at the collocation points."""
     for cost in args.costs:
         sols = {}
-        for N in sorted(args.grids):
-            ocp = study.ocp(cost, N, {"tol": 1e-9})
-            t0 = time.perf_counter()
-            sol = ocp.solve(*study.weights(cost))
-            mid = 0.5 * (ocp.t_nodes[:-1] + ocp.t_nodes[1:])
-            sols[N] = (ocp, sol, mid, forces(ocp, sol.w), time.perf_counter() - t0,
-                       float(np.dot(np.asarray(ocp.terms_fn(sol.w)).ravel(), study.weights(cost))))
-        finest = max(sols)
-        ocp_f, _, mid_f, F_f, _, _ = sols[finest]
+        for controls in args.controls:
+            for N in sorted(args.grids):
+                ocp = study.ocp(cost, N, {"tol": 1e-9}, controls=controls)
+                sol = ocp.solve(*study.weights(cost))
+                sols[controls, N] = (ocp, sol, forces(ocp, sol.w),
+                                     float(np.dot(np.asarray(ocp.terms_fn(sol.w)).ravel(), study.weights(cost))))
+        finest = ("collocation", max(args.grids)) if "collocation" in args.controls else max(sols)
+        ocp_f, _, F_f, _ = sols[finest]
         T = np.linspace(ocp_f.t_nodes[0], ocp_f.t_nodes[-1], 2001)
-        ref = np.stack([np.interp(T, mid_f, f) for f in F_f])
+        ref = sampled(ocp_f, F_f, T)
         # forces as % of F_max; the arm-only model's joint torques as % of each coordinate's peak torque
         scale = ocp_f.fmax[:, None] if ocp_f.muscles else np.abs(ref).max(axis=1, keepdims=True)
         names = list(MUSCLES) if ocp_f.muscles else ocp_f.names
         rows = []
-        for N, (ocp, sol, mid, F, wall, objective) in sols.items():
-            diff = np.abs(np.stack([np.interp(T, mid, f) for f in F]) - ref)
+        for (controls, N), (ocp, sol, F, objective) in sols.items():
+            diff = np.abs(sampled(ocp, F, T) - ref)
             worst = int(np.argmax(diff.max(axis=1)))
-            rows.append([N, ocp.nlp_size[0], sol.iterations, f"{wall:.2f}", f"{objective:.5g}", f"{diff.max():.1f}",
-                         f"{100 * (diff / scale).max():.1f}", f"{np.sqrt((diff ** 2).mean()):.1f}", names[worst],
-                         sol.status])
+            r = responses(ocp, sol)
+            rows.append([controls, N, ocp.nlp_size[0], sol.iterations, f"{sol.wall_s:.2f}", f"{objective:.5g}",
+                         f"{r['rrmse_q_pct']:.2f}" if r["rrmse_q_pct"] is not None else "-",
+                         f"{diff.max():.1f}", f"{100 * (diff / scale).max():.1f}", f"{np.sqrt((diff ** 2).mean()):.1f}",
+                         names[worst], sol.status])
         u, pct = ("N", "% F_max") if ocp_f.muscles else ("N·m", "% peak")
         what = "muscle forces" if ocp_f.muscles else "joint torques"
-        table(f"intervals: E.FE, {study.variant(cost)}, tol 1e-9; {what} against N={finest}",
-              ["N", "variables", "iter", "solve s", "objective", f"max|dF| {u}", f"max|dF| {pct}", f"rms|dF| {u}",
-               "worst", "status"],
-              rows)
+        table(f"intervals: E.FE, {study.variant(cost)}, tol 1e-9; {what} against {finest[0]} N={finest[1]}",
+              ["controls", "N", "variables", "iter", "solve s", "objective", "rRMSE_Q %", f"max|dF| {u}",
+               f"max|dF| {pct}", f"rms|dF| {u}", "worst", "status"], rows)
 
 
 def design(study: Study, args) -> None:
@@ -254,7 +265,9 @@ def main() -> None:
     parser.add_argument("--costs", nargs="+", default=["cr", "fo", "wen"], choices=["aom", "cr", "fo", "wen"])
     parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--repeat", type=int, default=3)
-    parser.add_argument("--grids", nargs="+", type=int, default=[10, 20, 30, 50, 80, 120, 160, 250])
+    parser.add_argument("--grids", nargs="+", type=int, default=[25, 50, 100, 200])
+    parser.add_argument("--controls", nargs="+", default=["collocation", "interval"],
+                        choices=["collocation", "interval"], help="control placements of the intervals section")
     parser.add_argument("--no-plain", action="store_true", help="skip nlpsol's own derivatives (20 s build)")
     args = parser.parse_args()
     print(f"# OCP levers: E.FE of the default study; IPOPT + MUMPS (sequential), linear algebra on 1 thread "

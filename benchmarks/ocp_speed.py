@@ -93,8 +93,9 @@ def main() -> None:
     parser.add_argument("--cold-cache", action="store_true", help="compile into a fresh cache (first build)")
     args = parser.parse_args()
     config = load_config(args.config)
-    if args.cold_cache:
-        os.environ["EXOMUSCLE_CACHE"] = tempfile.mkdtemp(prefix="exomuscle-cache-")
+    cold = tempfile.TemporaryDirectory(prefix="exomuscle-cache-") if args.cold_cache else None  # removed at exit
+    if cold:
+        os.environ["EXOMUSCLE_CACHE"] = cold.name
     if not args.json:
         print(f"# OCP speed: study {config['study']!r}, IPOPT + MUMPS (sequential), linear algebra on 1 thread "
               f"(OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}); solve s = median of {args.repeat}, "

@@ -54,6 +54,7 @@ muscles:
 ocp:
   n_intervals: 50
   degree: 3
+  controls: collocation
   points_per_job: 4
   beta_elbow: 1000.0
   wen:

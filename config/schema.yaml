@@ -342,6 +342,11 @@ properties:
         minimum: 1
         maximum: 9
         default: 3
+      controls:
+        description: Where the controls (Q_H and F_M) are discretised - collocation (a value at every collocation point, the default) or interval (constant over each interval, the study's choice; its muscle forces need several times more intervals to stop changing, see benchmarks/ocp_levers.py).
+        type: string
+        enum: [collocation, interval]
+        default: collocation
       points_per_job:
         description: Design points one Snakemake job solves with one NLP build (1 for the widest fan-out on a cluster, more to amortise the build on one machine).
         type: integer

@@ -15,9 +15,9 @@ from exomuscle.ocp.results import muscle_elbow_torque, responses
 TIGHT = {"tol": 1e-10, "max_iter": 500}
 
 
-@pytest.fixture(scope="module")
-def aom_solution(model, efe_data):
-    ocp = OCP(model, efe_data, OCPSettings(model="aom", n_intervals=20, ipopt=TIGHT))
+@pytest.fixture(scope="module", params=["collocation", "interval"])
+def aom_solution(model, efe_data, request):
+    ocp = OCP(model, efe_data, OCPSettings(model="aom", n_intervals=20, controls=request.param, ipopt=TIGHT))
     return ocp, ocp.solve(1e6, 1e-6)
 
 
@@ -38,16 +38,22 @@ def test_aom_with_large_tracking_weight_reproduces_inverse_dynamics(aom_solution
     ocp, sol = aom_solution
     assert sol.success, sol.status
     U = ocp.unpack(sol.w)["U"]
-    # piecewise-constant torques can only match the interval means of the inverse-dynamics torque
-    fine = ocp.t_nodes[:-1, None] + ocp.h * (np.arange(20) + 0.5)[None] / 20
-    mid = ocp.data.at(fine.ravel())["tau"].reshape(fine.shape[0], 20, -1).mean(axis=1).T
     elbow = ocp.names.index("elbow_flexion")
-    scale = np.sqrt(np.mean(mid[elbow] ** 2))
-    assert np.sqrt(np.mean((U[elbow] - mid[elbow]) ** 2)) < 0.005 * scale
-    # every coordinate within 6 %: the discretisation error of piecewise-constant torques (O(h²)), largest on
-    # the light shoulder-girdle bodies and in the first interval, which starts from the identified state
-    err = np.sqrt(np.mean((U - mid) ** 2, axis=1)) / np.sqrt(np.mean(mid**2, axis=1))
-    assert err.max() < 0.06
+    if ocp.s.controls == "collocation":
+        # torques at the collocation points: the inverse-dynamics torques there, up to the tracking error
+        expected = ocp.ref["tau"].T
+        elbow_tol, worst_tol = 0.005, 0.02
+    else:
+        # constant torques can only match the interval means of the inverse-dynamics torque; every coordinate
+        # within 6 %: the discretisation error (O(h²)), largest on the light shoulder-girdle bodies and in the
+        # first interval, which starts from the identified state
+        fine = ocp.t_nodes[:-1, None] + ocp.h * (np.arange(20) + 0.5)[None] / 20
+        expected = ocp.data.at(fine.ravel())["tau"].reshape(fine.shape[0], 20, -1).mean(axis=1).T
+        elbow_tol, worst_tol = 0.005, 0.06
+    scale = np.sqrt(np.mean(expected**2, axis=1))
+    err = np.sqrt(np.mean((U - expected) ** 2, axis=1)) / scale
+    assert err[elbow] < elbow_tol
+    assert err.max() < worst_tol
     assert responses(ocp, sol)["rmse_traj_mm"] < 0.1
 
 

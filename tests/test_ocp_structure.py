@@ -94,4 +94,7 @@ def test_warm_start_from_the_solution_converges_at_once(model, efe_data):
     cold = ocp.solve(*WEIGHTS["cr"])
     warm = ocp.solve(*WEIGHTS["cr"], warm_start=cold.primal_dual)
     assert warm.success and warm.iterations <= 3
-    assert np.abs(ocp.unpack(warm.w)["U"] - ocp.unpack(cold.w)["U"]).max() < 1e-3
+    dU = np.abs(ocp.unpack(warm.w)["U"] - ocp.unpack(cold.w)["U"])
+    assert dU[:ocp.n].max() < 1e-3  # N·m
+    # the force sharing is flat (a 0.1 N change moves the objective by ~1e-9 of itself): per mille of F_max
+    assert (dU[ocp.n:] / ocp.fmax[:, None]).max() < 1e-3

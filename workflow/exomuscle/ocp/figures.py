@@ -60,7 +60,10 @@ def elbow_torque_and_forces(torques: dict[str, pd.DataFrame], reference: pd.Data
     for k, (variant, f) in enumerate(forces.items(), start=1):
         ax = axes[k]
         for j, m in enumerate(MUSCLES):
-            ax.step(f["time_start"], f[m] / fmax[j], where="post", lw=1.0, label=m)
+            if "time_start" in f:  # constant per interval
+                ax.step(f["time_start"], f[m] / fmax[j], where="post", lw=1.0, label=m)
+            else:
+                ax.plot(f["time"], f[m] / fmax[j], lw=1.0, label=m)
         ax.set_title(f"{chr(65 + k)}. {variant}: F / F_max", fontsize=10)
         ax.set_xlabel("time (s)")
         ax.set_ylim(bottom=0)

@@ -1,7 +1,9 @@
 """The optimal control problem of the study (Eq. 4.1-4.9) by direct collocation on a Radau grid.
 
-States x = [q, q̇] of the twelve coordinates, controls per interval u = Q_H (AOM) or [Q_H, F_M] (AMM),
-piecewise constant. Dynamics are imposed implicitly: q̈ at every collocation point is a variable, and
+States x = [q, q̇] of the twelve coordinates; controls u = Q_H (AOM) or [Q_H, F_M] (AMM) at every collocation
+point (the default), or constant over each interval as in the study (`OCPSettings.controls`): with constant
+controls the muscle forces need 4-8 times more intervals to stop changing (benchmarks/ocp_levers.py, section
+intervals). Dynamics are imposed implicitly: q̈ at every collocation point is a variable, and
 inverse dynamics must equal the applied torques there, ID(q, q̇, q̈) = Q_H + D(q)ᵀ F_M, with D the muscles'
 moment arms about every coordinate. That avoids factorising the mass matrix inside the NLP; a prototype measured
 it several times faster than the explicit M⁻¹ form, for the same solution. The weights p_T, p_Q, p_Mu are NLP
@@ -18,6 +20,7 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+import signal
 import subprocess
 import tempfile
 import time
@@ -41,6 +44,7 @@ from exomuscle.stages.kinematics import POSE_COLUMNS
 log = logging.getLogger(__name__)
 MODELS = ("aom", "amm")
 DERIVATIVES = ("structured", "plain")
+CONTROLS = ("interval", "collocation")
 ELBOW = "elbow_flexion"
 
 
@@ -80,6 +84,7 @@ class OCPSettings:
     cost: str = "cr"
     n_intervals: int = 50
     degree: int = 3
+    controls: str = "collocation"    # Q_H, F_M at every collocation point, or "interval": constant per interval
     beta_elbow: float = 1000.0
     wen_epsilon: float = 1e12  # (N/m²)³: the cube root is smoothed where the net stress is below 1e4 N/m²
     wen_torque: str = "inverse_dynamics"  # or "control": x_s from the residual elbow torque Q_H,E
@@ -101,6 +106,8 @@ class OCPSettings:
             raise ValueError(f"muscle cost {self.cost!r} is not one of {COSTS}")
         if self.wen_torque not in ("inverse_dynamics", "control"):
             raise ValueError(f"wen_torque {self.wen_torque!r} must be 'inverse_dynamics' or 'control'")
+        if self.controls not in CONTROLS:
+            raise ValueError(f"controls {self.controls!r} is not one of {CONTROLS}")
         if self.derivatives not in DERIVATIVES:
             raise ValueError(f"derivatives {self.derivatives!r} is not one of {DERIVATIVES}")
 
@@ -168,6 +175,10 @@ class OCP:
         self.t_nodes = t0 + self.h * np.arange(N + 1)
         self.t_coll = (self.t_nodes[:-1, None] + self.h * tau[None, 1:]).ravel()  # (N d,) interval-major
         self.ref = self.data.at(self.t_coll)
+        # which control column acts at each collocation point
+        per_interval = self.s.controls == "interval"
+        self.control_of_point = np.repeat(np.arange(N), d) if per_interval else np.arange(N * d)
+        self.n_controls = N if per_interval else N * d
         self.ref_nodes = self.data.at(self.t_nodes)
 
     # --- NLP ---------------------------------------------------------------------------------------------
@@ -196,6 +207,10 @@ class OCP:
             torque = tau_ref if self.s.wen_torque == "inverse_dynamics" else Q[self.elbow]
             JM = w * muscle_cost(self.s.cost, F, self.fmax, self.pcsa, torque, self.s.wen_epsilon)
         terms = ca.vertcat(w * ca.sumsqr(q - qref), w * ca.sum1(beta * Q**2), JM)
+        # Inverse dynamics and the muscle paths build the same rotations from q separately: merging the common
+        # subexpressions (same values, computed once) cuts the residual from 4 200 to 2 800 instructions, and its
+        # Jacobian and Hessian by 20 % and 16 %, which is compile and evaluation time saved.
+        residual, terms = ca.cse(residual), ca.cse(terms)
         return ca.Function("point", [x, a, u, qref, grav, tau_ref, w], [residual, terms],
                            ["x", "a", "u", "qref", "g", "tau_ref", "w"], ["residual", "terms"])
 
@@ -205,7 +220,8 @@ class OCP:
         x0 = ca.SX.sym("x0", 2 * n)
         xc = ca.SX.sym("xc", 2 * n, d)
         a = ca.SX.sym("a", n, d)
-        u = ca.SX.sym("u", n + nf)
+        nuc = 1 if self.s.controls == "interval" else d  # control columns per interval
+        u = ca.SX.sym("u", n + nf, nuc)
         qref = ca.SX.sym("qref", n, d)
         grav = ca.SX.sym("g", 3, d)
         tau_ref = ca.SX.sym("tau_ref", d)
@@ -214,7 +230,8 @@ class OCP:
         for j in range(d):
             xp = sum(self.C[r, j + 1] * X[r] for r in range(d + 1))
             eqs.append(xp - self.h * ca.vertcat(xc[n:, j], a[:, j]))
-            residual, t = point(xc[:, j], a[:, j], u, qref[:, j], grav[:, j], tau_ref[j], self.B[j + 1] * self.h)
+            residual, t = point(xc[:, j], a[:, j], u[:, min(j, nuc - 1)], qref[:, j], grav[:, j], tau_ref[j],
+                                self.B[j + 1] * self.h)
             eqs.append(residual)
             terms = terms + t
         return ca.Function("interval", [x0, xc, a, u, qref, grav, tau_ref], [ca.vertcat(*eqs), terms])
@@ -224,7 +241,7 @@ class OCP:
         X = ca.MX.sym("X", 2 * n, N + 1)
         XC = ca.MX.sym("XC", 2 * n, d * N)
         A = ca.MX.sym("A", n, d * N)
-        U = ca.MX.sym("U", n + nf, N)
+        U = ca.MX.sym("U", n + nf, self.n_controls)
         p = ca.MX.sym("p", 3)
         w = ca.vertcat(ca.vec(X), ca.vec(XC), ca.vec(A), ca.vec(U))
         self._layout = (X.shape, XC.shape, A.shape, U.shape)
@@ -283,8 +300,9 @@ class OCP:
         lo_u = np.concatenate([-self.s.torque_bound * np.ones(n), np.zeros(nf)])
         hi_u = np.concatenate([self.s.torque_bound * np.ones(n), self.fmax if nf else []])
         big = np.inf * np.ones(n * d * N)
-        self.lbx = np.concatenate([np.tile(lo_x, N + 1), np.tile(lo_x, d * N), -big, np.tile(lo_u, N)])
-        self.ubx = np.concatenate([np.tile(hi_x, N + 1), np.tile(hi_x, d * N), big, np.tile(hi_u, N)])
+        nc = self.n_controls
+        self.lbx = np.concatenate([np.tile(lo_x, N + 1), np.tile(lo_x, d * N), -big, np.tile(lo_u, nc)])
+        self.ubx = np.concatenate([np.tile(hi_x, N + 1), np.tile(hi_x, d * N), big, np.tile(hi_u, nc)])
         if self.s.fix_initial_state:
             # Radau's quadrature never sees t0, so a free first node is untracked: the solver would pick a start
             # velocity that cancels the first intervals' torques. The motion starts where identification says.
@@ -293,14 +311,17 @@ class OCP:
 
     def initial_guess(self) -> np.ndarray:
         """States from the identified kinematics, Q_H from inverse dynamics, F_M at 1 % of F_max (the study's)."""
-        N = self.s.n_intervals
         xn = np.hstack([self.ref_nodes["q"], self.ref_nodes["qd"]]).T
         xc = np.hstack([self.ref["q"], self.ref["qd"]]).T
         a = self.ref["qdd"].T
-        tau_mid = self.data.at(self.t_nodes[:-1] + self.h / 2)["tau"].T
-        u = np.vstack([tau_mid, np.tile(0.01 * self.fmax[:, None], (1, N))]) if self.muscles else tau_mid
+        tau = self.data.at(self.control_times())["tau"].T
+        u = np.vstack([tau, np.tile(0.01 * self.fmax[:, None], (1, self.n_controls))]) if self.muscles else tau
         x0 = np.concatenate([xn.ravel(order="F"), xc.ravel(order="F"), a.ravel(order="F"), u.ravel(order="F")])
         return np.clip(x0, self.lbx, self.ubx)
+
+    def control_times(self) -> np.ndarray:
+        """Where each control column acts: the collocation times, or the interval midpoints."""
+        return self.t_coll if self.s.controls == "collocation" else self.t_nodes[:-1] + self.h / 2
 
     def unpack(self, w: np.ndarray) -> dict[str, np.ndarray]:
         sizes = [r * c for r, c in self._layout]
@@ -413,10 +434,8 @@ class PointwiseNLP:
         """Inputs of the mapped point functions: one column per collocation point."""
         o = self.ocp
         X, XC, A, U = o._split(w)
-        d, N = o.s.degree, o.s.n_intervals
-        interval_of_point = np.repeat(np.arange(N), d).tolist()
-        return [XC, A, U[:, interval_of_point], ca.DM(o.ref["q"].T), ca.DM(o.ref["gravity"].T),
-                ca.DM(o.ref["tau"][:, o.elbow][None, :]), ca.DM(np.tile(o.B[1:] * o.h, N)[None, :])]
+        return [XC, A, U[:, o.control_of_point.tolist()], ca.DM(o.ref["q"].T), ca.DM(o.ref["gravity"].T),
+                ca.DM(o.ref["tau"][:, o.elbow][None, :]), ca.DM(np.tile(o.B[1:] * o.h, o.s.n_intervals)[None, :])]
 
     # --- index bookkeeping (numpy, once) --------------------------------------------------------------
     def _point_columns(self) -> np.ndarray:
@@ -429,7 +448,7 @@ class PointwiseNLP:
         o_u = o_a + n * d * N
         pt = np.arange(self.P)[:, None]
         return np.hstack([o_xc + 2 * n * pt + np.arange(2 * n), o_a + n * pt + np.arange(n),
-                          o_u + nu * (pt // d) + np.arange(nu)])
+                          o_u + nu * o.control_of_point[:, None] + np.arange(nu)])
 
     def _residual_rows(self) -> np.ndarray:
         """(P, n): rows of g holding each point's inverse-dynamics residual (after its collocation rows)."""
@@ -495,38 +514,68 @@ class PointwiseNLP:
                            ["triu_hess_gamma_x_x"])
 
 
-# -Og: register allocation without the expensive -O1 passes. The point Hessian (80 000 SX instructions) compiles
-# in 4 s and runs 15x faster than on CasADi's VM; -O0 compiles in 3 s but runs 3x slower, -O1 runs no faster and
-# compiles in 28 s, -O2 in 50 s.
-CODEGEN_FLAGS = ("-Og", "-g0", "-shared", "-fPIC")
+# How the point functions are compiled. -Og (register allocation without the expensive -O1 passes) pays off for
+# the AMM Hessian (67 000 SX instructions): it runs 3x faster than -O0 and 15x faster than CasADi's VM, and
+# compiles in 3 s (-O1 runs no faster and compiles in 18 s). gcc's register allocator takes 12.5 s on the smaller
+# AOM Hessian (60 000 instructions), whose model solves in 5 iterations: -O0 there (1.7 s). The Jacobians gain
+# 1.6x from -Og, ~2 % of a solve, for 5 s more: -O0. Since the allocator's cost depends on the compiler, an -Og
+# compile is also time-boxed and falls back to -O0 (the same arithmetic, bit for bit, only slower).
+CODEGEN_FLAGS = ("-g0", "-shared", "-fPIC")
+OPTIMISED = {("amm", "hess"): "-Og"}  # (model, function); the others: -O0
+OPTIMISED_TIMEOUT_S = 6.0
 
 
 def _compiled(functions: dict[str, ca.Function], settings: OCPSettings) -> dict[str, ca.Function]:
     """The functions compiled to C, one library each, reused from a cache keyed by the hash of the C source.
 
-    Why: CasADi's virtual machine spends ~5 ns per SX instruction, -Og code well under 1 ns, and the point
-    Hessian is evaluated at every collocation point of every iteration. The source does not depend on the
-    grid, the task or the weights (they are inputs), so the compile is a one-off per subject model and cost;
-    the key covers the complete source, so a cached library is exactly what this build would compile.
-    Libraries missing from the cache are compiled in parallel. Without a working C compiler the SX functions
-    are returned unchanged: same numbers, slower."""
+    Why: CasADi's virtual machine spends ~5 ns per SX instruction, compiled code ~1 ns or less, and the point
+    Hessian and Jacobian are evaluated at every collocation point of every iteration. The source does not depend
+    on the grid, the task or the weights (they are inputs), so the compile is a one-off per subject model and
+    cost; the key covers the complete source and the flags, so a cached library is exactly what this build
+    would compile. Missing libraries are compiled in parallel, the longest first. Without a working C compiler
+    the SX functions are returned unchanged: same numbers, slower."""
     compiler = os.environ.get("CC", "cc")
     cache = Path(settings.cache_dir or os.environ.get("EXOMUSCLE_CACHE") or Path.home() / ".cache" / "exomuscle")
-    sources, libraries = {}, {}
-    for k, f in functions.items():
-        cg = ca.CodeGenerator(f"{f.name()}.c")
-        cg.add(f)
-        sources[k] = cg.dump()
-        key = hashlib.sha256("\n".join([sources[k], compiler, *CODEGEN_FLAGS]).encode()).hexdigest()[:20]
-        libraries[k] = cache / f"{f.name()}_{key}.so"
-    missing = [k for k in functions if not libraries[k].exists()]
+    jobs = {k: _CompileJob(f, compiler, cache, OPTIMISED.get((settings.model, k), "-O0")) for k, f in functions.items()}
+    missing = sorted((k for k, j in jobs.items() if j.cached() is None), key=lambda k: -len(jobs[k].source))
     try:
         with ThreadPoolExecutor(max_workers=max(1, min(len(missing), _cpus()))) as pool:
-            list(pool.map(lambda k: _compile(sources[k], libraries[k], compiler), missing))
-        return {k: ca.external(f.name(), str(libraries[k])) for k, f in functions.items()}
+            list(pool.map(lambda k: jobs[k].compile(), missing))
+        return {k: ca.external(f.name(), str(jobs[k].cached())) for k, f in functions.items()}
     except (OSError, RuntimeError, subprocess.CalledProcessError) as err:
         log.warning("compiling the OCP point functions failed (%s): using CasADi's virtual machine", err)
         return functions
+
+
+class _CompileJob:
+    """One function's C source and its cached libraries: optimised if that compiled in time, else -O0."""
+
+    def __init__(self, f: ca.Function, compiler: str, cache: Path, level: str):
+        cg = ca.CodeGenerator(f"{f.name()}.c")
+        cg.add(f)
+        self.source, self.compiler, self.name = cg.dump(), compiler, f.name()
+        self.levels = [level] if level == "-O0" else [level, "-O0"]
+        self.libraries = {lv: cache / f"{self.name}_{self._key(lv)}.so" for lv in self.levels}
+        self.gave_up = self.libraries[self.levels[0]].with_suffix(".timeout")  # the optimised compile timed out
+
+    def _key(self, level: str) -> str:
+        return hashlib.sha256("\n".join([self.source, self.compiler, level, *CODEGEN_FLAGS]).encode()).hexdigest()[:20]
+
+    def cached(self) -> Path | None:
+        usable = [lv for lv in self.levels if lv == "-O0" or not self.gave_up.exists()]
+        return next((self.libraries[lv] for lv in usable if self.libraries[lv].exists()), None)
+
+    def compile(self) -> None:
+        for level in self.levels:
+            timeout = None if level == "-O0" else OPTIMISED_TIMEOUT_S
+            if level != "-O0" and self.gave_up.exists():
+                continue
+            try:
+                _compile(self.source, self.libraries[level], self.compiler, (level, *CODEGEN_FLAGS), timeout)
+                return
+            except subprocess.TimeoutExpired:
+                log.info("%s: %s compile took over %.0f s, using -O0", self.name, level, timeout)
+                self.gave_up.touch()
 
 
 def _cpus() -> int:
@@ -534,15 +583,24 @@ def _cpus() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-def _compile(source: str, library: Path, compiler: str) -> None:
+def _compile(source: str, library: Path, compiler: str, flags: tuple[str, ...], timeout: float | None) -> None:
     """Compile in a private temporary directory, then move into place atomically (parallel jobs may race)."""
     library.parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(dir=library.parent) as tmp:
         c_file, so_file = Path(tmp) / "f.c", Path(tmp) / "f.so"
         c_file.write_text(source)
-        subprocess.run([compiler, *CODEGEN_FLAGS, str(c_file), "-o", str(so_file), "-lm"], check=True,
-                       capture_output=True)
+        # its own process group, so that a timeout stops the compiler proper (cc1), not just the gcc driver
+        proc = subprocess.Popen([compiler, *flags, str(c_file), "-o", str(so_file), "-lm"], stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            out, _ = proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            raise
+        if proc.returncode:
+            raise subprocess.CalledProcessError(proc.returncode, proc.args, out)
         os.replace(so_file, library)
     log.info("compiled %s in %.1f s", library.name, time.perf_counter() - t0)
 

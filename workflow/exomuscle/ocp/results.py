@@ -35,17 +35,13 @@ def wrist_positions(ocp: OCP, q: np.ndarray) -> np.ndarray:
     return np.asarray(f.map(q.shape[0])(q.T)).T
 
 
-def interval_of_collocation(ocp: OCP) -> np.ndarray:
-    return np.repeat(np.arange(ocp.s.n_intervals), ocp.s.degree)
-
-
 def muscle_elbow_torque(ocp: OCP, sol: Solution) -> tuple[np.ndarray, np.ndarray]:
     """(Σ d_k F_k about the elbow, moment arms (M, 7)) at the collocation points."""
     parts = ocp.unpack(sol.w)
     qc = parts["XC"][: ocp.n].T
     D = np.asarray(ocp.geometry.moment_arms.map(qc.shape[0])(qc.T)).reshape(len(MUSCLES), qc.shape[0], ocp.n)
     d_elbow = D[:, :, ocp.elbow].T
-    F = parts["U"][ocp.n:].T[interval_of_collocation(ocp)]
+    F = parts["U"][ocp.n:].T[ocp.control_of_point]
     return np.sum(d_elbow * F, axis=1), d_elbow
 
 
@@ -99,12 +95,15 @@ def write_solve(ocp: OCP, sol: Solution, out_dir: str | Path, task: str, extra: 
                                                       **{f"{n}_vel": v for n, v in zip(names, qd.T)}}))
     write_sto(out / "states.sto", time, {n: q[:, k] for k, n in enumerate(names)}, name="exomuscle_ocp_states")
     U = ocp.unpack(sol.w)["U"]
-    t0, t1 = ocp.t_nodes[:-1], ocp.t_nodes[1:]
-    controls = {"time_start": t0, "time_end": t1, **{f"{n}_torque": U[k] for k, n in enumerate(names)}}
+    t = ocp.control_times()
+    # time: where each control acts (collocation point, or interval midpoint with its interval's bounds)
+    times = {"time": t} if ocp.s.controls == "collocation" else \
+        {"time": t, "time_start": ocp.t_nodes[:-1], "time_end": ocp.t_nodes[1:]}
+    torques = {f"{n}_torque": U[k] for k, n in enumerate(names)}
     forces = {m: U[ocp.n + k] for k, m in enumerate(MUSCLES)} if ocp.muscles else {}
-    write_table_csv(out / "controls.csv", pd.DataFrame({**controls, **forces}))
-    write_sto(out / "controls.sto", 0.5 * (t0 + t1), {**{f"{n}_moment": U[k] for k, n in enumerate(names)},
-                                                      **forces}, name="exomuscle_ocp_controls")
+    write_table_csv(out / "controls.csv", pd.DataFrame({**times, **torques, **forces}))
+    write_sto(out / "controls.sto", t, {**{f"{n}_moment": U[k] for k, n in enumerate(names)}, **forces},
+              name="exomuscle_ocp_controls")
     record = stats(ocp, sol, task, extra)
     (out / "stats.json").write_text(json.dumps(record, indent=1))
     return record

@@ -36,6 +36,7 @@ def parse_variant(variant: str) -> tuple[str, str]:
 def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSettings:
     model, cost = parse_variant(variant)
     return OCPSettings(model=model, cost=cost, n_intervals=solver_cfg["n_intervals"], degree=solver_cfg["degree"],
+                       controls=solver_cfg["controls"],
                        beta_elbow=solver_cfg["beta_elbow"], wen_epsilon=solver_cfg["wen"]["epsilon"],
                        wen_torque=solver_cfg["wen"]["torque"], muscle_variant=muscles_cfg["variant"],
                        conditional_switch_deg=muscles_cfg["conditional_switch_deg"],
@@ -162,7 +163,9 @@ def study_weights_figures(model_json: str, kinematics_csv: str, torques_csv: str
             continue
         controls = pd.read_csv(Path(folder) / "controls.csv")
         F = controls[list(MUSCLES)].to_numpy()
-        idx = np.clip(np.searchsorted(controls["time_end"].to_numpy(), states["time"].to_numpy()), 0, len(F) - 1)
+        # the control acting at each state time: its interval's, or the collocation point's (the first node: the first's)
+        acts_until = controls["time_end" if "time_end" in controls else "time"].to_numpy() - 1e-12
+        idx = np.clip(np.searchsorted(acts_until, states["time"].to_numpy()), 0, len(F) - 1)
         D = np.asarray(geometry.moment_arms.map(q.shape[0])(q.T)).reshape(len(MUSCLES), q.shape[0], len(names))
         torques[variant] = pd.DataFrame({"time": states["time"], "tau": np.sum(D[:, :, k].T * F[idx], axis=1)})
         forces[variant] = controls
