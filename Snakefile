@@ -14,6 +14,7 @@ include: "workflow/rules/kinematics.smk"
 include: "workflow/rules/muscles_reference.smk"
 include: "workflow/rules/muscles.smk"
 include: "workflow/rules/ocp.smk"
+include: "workflow/rules/rsm.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -27,12 +28,14 @@ rule all:
         kinematics_outputs(),
         muscle_outputs(),
         ocp_outputs(),
+        rsm_outputs(),
         report_figures(),
         reference_outputs(),
     default_target: True
 
 
-# One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`.
+# One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`,
+# `snakemake rsm` (the weight calibration).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -48,3 +51,8 @@ rule muscles:
 rule ocp:
     input:
         ocp_outputs(),
+
+
+rule rsm:
+    input:
+        rsm_outputs(),

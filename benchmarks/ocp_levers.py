@@ -8,6 +8,7 @@ first). Linear algebra runs on one thread (OMP_NUM_THREADS=1, set before anythin
 - options: IPOPT option sets against a tight reference (tol 1e-9): iterations, solve s, and how far the
   solution moves, max |dF| (N) and max |dq| (rad). The force sharing is flat: newtons can be tolerance noise.
 - warm: a primal-dual (or primal) warm start from a neighbouring design point (one weight x1.5 or /1.5).
+- wen: Wen's problem under several barrier settings: objectives and forces of the local minima IPOPT finds.
 - design: our IPOPT defaults against the previous options over the study's final design (Tables 4.7-4.9).
 - intervals: solutions on N = 25 ... 200 intervals, controls at the collocation points or constant per interval;
   the forces (sampled on a common fine time grid as each NLP defines them) against the finest grid with
@@ -16,7 +17,7 @@ first). Linear algebra runs on one thread (OMP_NUM_THREADS=1, set before anythin
     .venv/bin/python benchmarks/ocp_levers.py [--sections derivatives options warm intervals]
         [--costs cr fo wen] [--intervals 50] [--repeat 3] [--grids 25 50 100 200]
         [--controls collocation interval] [--no-plain]
-    (--sections also takes design)
+    (--sections also takes design and wen)
 """
 from __future__ import annotations
 
@@ -231,6 +232,26 @@ def intervals(study: Study, args) -> None:
                f"max|dF| {pct}", f"rms|dF| {u}", "worst", "status"], rows)
 
 
+WEN_BARRIERS = {"our defaults (monotone, mu_init 0.1)": {}, "tol 1e-9": {"tol": 1e-9},
+                "mu_strategy adaptive": {"mu_strategy": "adaptive"}, "mu_init 1e-3": {"mu_init": 1e-3},
+                "mu_linear_decrease_factor 0.1": {"mu_linear_decrease_factor": 0.1}}
+
+
+def wen(study: Study, args) -> None:
+    """Wen's cost is not convex: where IPOPT ends depends on the barrier path. Objective and forces per setting."""
+    rows, ref = [], None
+    for label, ipopt in WEN_BARRIERS.items():
+        ocp = study.ocp("wen", args.intervals, ipopt)
+        sol, solve_s = timed_solves(ocp, study.weights("wen"), args.repeat)
+        F = forces(ocp, sol.w)
+        ref = F if ref is None else ref
+        objective = float(np.dot(np.asarray(ocp.terms_fn(sol.w)).ravel(), study.weights("wen")))
+        rows.append([label, sol.iterations, f"{solve_s:.2f}", f"{objective:.5g}", f"{np.abs(F - ref).max():.1f}",
+                     sol.status])
+    table(f"Wen's local minima: E.FE, N={args.intervals}, study weights; max|dF| against our defaults",
+          ["IPOPT setting", "iter", "solve s", "objective", "max|dF| N", "status"], rows)
+
+
 def design(study: Study, args) -> None:
     """The new defaults against the previous options over the study's design space (its final FCD)."""
     for cost in args.costs:
@@ -255,7 +276,8 @@ def design(study: Study, args) -> None:
                "max|dF| new", "d obj prev", "d obj new", "status"], rows)
 
 
-SECTIONS = {"derivatives": derivatives, "options": options, "warm": warm, "intervals": intervals, "design": design}
+SECTIONS = {"derivatives": derivatives, "options": options, "warm": warm, "intervals": intervals, "design": design,
+            "wen": wen}
 
 
 def main() -> None:

@@ -75,5 +75,26 @@ ocp:
     amm-fo: {p_T: 7.8e+3, p_Q: 4.1e-5, p_Mu: 8.0e-4}
     amm-wen: {p_T: 6.8e+3, p_Q: 3.4e-5, p_Mu: 9.9e-9}
 
+rsm:
+  task: efe
+  n_center: 5
+  max_iterations: 6
+  coding: linear
+  desirability:
+    threshold: 0.9
+    scope: space
+    responses:
+      rmse_traj_mm: {low: null, high: null, shape: 1.0, weight: 1.0}
+      iter: {low: null, high: null, shape: 1.0, weight: 1.0}
+      rrmse_q_pct: {low: null, high: null, shape: 1.0, weight: 1.0}
+  step1:
+    p_T: [1.0, 1.0e+2]
+    p_Q: [1.0e-6, 1.0e-4]
+  step2:
+    costs: [cr, fo, wen]
+    design: fcd
+    compare_box_behnken: true
+    pmu_search: {first_exponent: -12, last_exponent: 3}
+
 report:
   dpi: 120

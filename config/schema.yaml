@@ -468,6 +468,114 @@ properties:
               p_Q: {description: Weight of the squared joint torques (Eq. 4.5)., type: number, minimum: 0}
               p_Mu: {description: Weight of the muscle cost (Eq. 4.6); 0 for the arm-only model., type: number, minimum: 0}
 
+  # --- rsm -----------------------------------------------------------------------------------------------
+  rsm:
+    description: Weight calibration by response surface methodology (ch. 4.1.2) - step 1 (p_T, p_Q) with the arm-only model, step 2 (p_T, p_Q, p_Mu) per muscle cost with the arm-and-muscles model.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      task:
+        description: Task the weights are calibrated on (the study uses E.FE, on which Wen's cost was calibrated).
+        $ref: "#/$defs/task"
+        default: efe
+      n_center:
+        description: Centre points of every design (the study - 5). They are identical deterministic solves - solved once, kept as replicates in the tables.
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 5
+      coding:
+        description: How coded factors map to weights - linear (Eq. 4.10 as the study, the centre of [1e2, 1e4] is 5.05e3) or log10 (Eq. 4.10 on log10 of the weights, the centre is 1e3; beyond the study).
+        type: string
+        enum: [linear, log10]
+        default: linear
+      max_iterations:
+        description: Design-space iterations of one search before it stops unconverged (recorded as such, the verification still runs at the last optimum).
+        type: integer
+        minimum: 1
+        maximum: 20
+        default: 6
+      desirability:
+        description: Derringer-Suich desirability of the responses (all minimised) and the study's design-space update rule.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          threshold:
+            description: A factor whose optimum sits at a bound keeps its space when the overall desirability exceeds this everywhere (the study - 0.9).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.9
+          scope:
+            description: Where "everywhere" is checked - space (the whole coded box) or profile (the factor's own profile through the optimum).
+            type: string
+            enum: [space, profile]
+            default: space
+          responses:
+            description: Per response, the desirability's low and high values (null - the observed minimum and maximum of the design), shape exponent and weight in the geometric mean.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              rmse_traj_mm:
+                description: RMSE of the wrist trajectory (mm).
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0}
+              iter:
+                description: IPOPT iterations.
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0}
+              rrmse_q_pct:
+                description: rRMSE of the muscles' elbow torque (%), step 2 only.
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0}
+      step1:
+        description: Initial design space of step 1 (the study - [1, 1e2] x [1e-6, 1e-4]).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          p_T:
+            description: Bounds of p_T.
+            $ref: "#/$defs/weight_range"
+            default: [1.0, 1.0e+2]
+          p_Q:
+            description: Bounds of p_Q.
+            $ref: "#/$defs/weight_range"
+            default: [1.0e-6, 1.0e-4]
+      step2:
+        description: Step 2, per muscle cost. Editing it reruns nothing of step 1.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          costs:
+            description: Muscle costs to calibrate.
+            type: array
+            items: {type: string, enum: [cr, fo, wen]}
+            uniqueItems: true
+            minItems: 1
+            default: [cr, fo, wen]
+          design:
+            description: Design of the search - fcd (face-centred central composite, the study) or bbd (Box-Behnken, 13 solves instead of 15).
+            type: string
+            enum: [fcd, bbd]
+            default: fcd
+          compare_box_behnken:
+            description: Also solve a Box-Behnken design on the final space of each cost and put its optimum beside the face-centred design's (the study's future work).
+            type: boolean
+            default: true
+          pmu_search:
+            description: Powers of ten tried, in order, for the upper bound of p_Mu's initial space (Table 4.6) - the first 10^e with p_Mu*Mu >= the lowest p_Q*Q of step 1's final design.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              first_exponent: {description: First exponent tried., type: integer, minimum: -30, maximum: 10, default: -12}
+              last_exponent: {description: Last exponent tried; no bound by then is an error., type: integer, minimum: -30, maximum: 10, default: 3}
+
   # --- report --------------------------------------------------------------------------------------------
   report:
     description: Figures and the Snakemake report.
@@ -484,6 +592,21 @@ properties:
 
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:
+  desirability:
+    description: Desirability of one response to minimise.
+    type: object
+    additionalProperties: false
+    properties:
+      low: {description: "At or below: desirability 1 (null: the design's minimum).", type: [number, "null"], default: null}
+      high: {description: "At or above: desirability 0 (null: the design's maximum).", type: [number, "null"], default: null}
+      shape: {description: Shape exponent s of ((high - y)/(high - low))^s., type: number, exclusiveMinimum: 0, default: 1.0}
+      weight: {description: Exponent of this response in the weighted geometric mean., type: number, exclusiveMinimum: 0, default: 1.0}
+  weight_range:
+    description: "[low, high] of an objective weight, low < high."
+    type: array
+    items: {type: number, exclusiveMinimum: 0}
+    minItems: 2
+    maxItems: 2
   task:
     description: A study task identifier.
     type: string

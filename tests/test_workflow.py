@@ -129,7 +129,8 @@ def test_cli_solves_one_point(workflow_run):
         assert key in stats
     assert set(stats["rrms_fm_pct"]) == {"BIClong", "BICshort", "BRA", "BRD", "TRIlong", "TRIlat", "TRImed"}
     controls = pd.read_csv(out / "controls.csv")
-    assert len(controls) == 8 and (controls["BRA"] >= -1e-6).all()  # IPOPT relaxes bounds by ~1e-8
+    # controls at every collocation point (3 per interval); IPOPT relaxes bounds by ~1e-8
+    assert len(controls) == 8 * 3 and (controls["BRA"] >= -1e-6).all()
     assert read_mot(out / "states.sto")[0].shape[0] > 8
 
 

@@ -81,17 +81,31 @@ def _coded_frame(order, k: int, n_center: int) -> pd.DataFrame:
     return df
 
 
-def code_to_actual(coded, low, high, a: float = -1.0, b: float = 1.0):
-    """Eq. 4.10: X = (X* - a)/(b - a) (max X - min X) + min X; coded -1/0/+1 -> low/centre/high."""
+CODINGS = ("linear", "log10")
+
+
+def code_to_actual(coded, low, high, a: float = -1.0, b: float = 1.0, coding: str = "linear"):
+    """Eq. 4.10: X = (X* - a)/(b - a) (max X - min X) + min X; coded -1/0/+1 -> low/centre/high.
+
+    coding "log10" (beyond the study) applies it to log10 X: the centre of [1e2, 1e4] is then 1e3, and a space
+    spanning decades is sampled evenly per decade."""
     coded = np.asarray(coded, dtype=float)
+    if coding == "log10":
+        return 10.0 ** code_to_actual(coded, np.log10(low), np.log10(high), a, b)
+    if coding != "linear":
+        raise ValueError(f"coding {coding!r} is not one of {CODINGS}")
     return (coded - a) / (b - a) * (high - low) + low
 
 
-def actual_to_coded(actual, low, high, a: float = -1.0, b: float = 1.0):
-    """Inverse of Eq. 4.10."""
+def actual_to_coded(actual, low, high, a: float = -1.0, b: float = 1.0, coding: str = "linear"):
+    """Inverse of Eq. 4.10 (of its log10 form with coding="log10")."""
     actual = np.asarray(actual, dtype=float)
     if high <= low:
         raise ValueError(f"the upper bound {high} must exceed the lower bound {low}")
+    if coding == "log10":
+        return actual_to_coded(np.log10(actual), np.log10(low), np.log10(high), a, b)
+    if coding != "linear":
+        raise ValueError(f"coding {coding!r} is not one of {CODINGS}")
     return (actual - low) / (high - low) * (b - a) + a
 
 
@@ -102,7 +116,7 @@ def coded_name(factor: str) -> str:
 
 def design_table(kind: str, factors: dict[str, tuple[float, float]], n_center: int = 5,
                  fixed: dict[str, float] | None = None,
-                 required: tuple[str, ...] = WEIGHT_COLUMNS) -> pd.DataFrame:
+                 required: tuple[str, ...] = WEIGHT_COLUMNS, coding: str = "linear") -> pd.DataFrame:
     """Design table ready for the OCP stage: point_id, run, type, coded columns (x_pT...), actual weights.
 
     `factors` maps a weight name to its (low, high) bounds, in order x1, x2, ...; weights in `required`
@@ -132,7 +146,7 @@ def design_table(kind: str, factors: dict[str, tuple[float, float]], n_center: i
     for i, name in enumerate(factors):
         out[coded_name(name)] = coded[f"x{i + 1}"]
     for i, (name, (low, high)) in enumerate(factors.items()):
-        out[name] = code_to_actual(coded[f"x{i + 1}"], low, high)
+        out[name] = code_to_actual(coded[f"x{i + 1}"], low, high, coding=coding)
     for name, value in fixed.items():
         out[name] = float(value)
     centre = out.index[out["type"] == "center"]

@@ -333,7 +333,7 @@ def _space_by_factor(space: Mapping[str, tuple[float, float]] | None, factors: S
 
 def optimize_desirability(fits, specs: Mapping[str, Desirability] | None = None,
                           space: Mapping[str, tuple[float, float]] | None = None,
-                          n_grid: int | None = None) -> DesirabilityOptimum:
+                          n_grid: int | None = None, coding: str = "linear") -> DesirabilityOptimum:
     """Maximise the overall desirability over [-1, 1]^k: dense grid, then bounded L-BFGS-B from the best point.
 
     Clipped desirabilities often make a plateau D = 1; among grid points within 1e-9 of the best, the one
@@ -369,7 +369,7 @@ def optimize_desirability(fits, specs: Mapping[str, Desirability] | None = None,
         profile_min[f] = float(overall_desirability(fits, spec_list, pts).min())
     mapped = _space_by_factor(space, factors)
     actual = None if mapped is None else {
-        mapped[f][0]: float(code_to_actual(v, *mapped[f][1])) for f, v in zip(factors, x)}
+        mapped[f][0]: float(code_to_actual(v, *mapped[f][1], coding=coding)) for f, v in zip(factors, x)}
     responses = {}
     for fit in fits:
         y = float(fit.predict(x[None])[0])
@@ -378,11 +378,11 @@ def optimize_desirability(fits, specs: Mapping[str, Desirability] | None = None,
                                profile_min, float(d_grid.min()), specs)
 
 
-def full_vs_reduced(fits, specs=None, space=None, alpha: float = 0.05):
+def full_vs_reduced(fits, specs=None, space=None, alpha: float = 0.05, coding: str = "linear"):
     """Optimum of the full models beside that of the hierarchical reduced models: (reduced fits, table)."""
     fits = _as_list(fits)
     reduced = [reduce_model(f, alpha) for f in fits]
-    rows = [optimize_desirability(m, specs, space).to_frame().assign(model=name)
+    rows = [optimize_desirability(m, specs, space, coding=coding).to_frame().assign(model=name)
             for name, m in (("full", fits), ("reduced", reduced))]
     table = pd.concat(rows, ignore_index=True)
     return {f.response: f for f in reduced}, table[["model"] + [c for c in table if c != "model"]]

@@ -1,4 +1,6 @@
 # Shared definitions: the study's subjects, trials and where their recordings come from.
+import json
+import re
 from pathlib import Path
 
 from exomuscle import study
@@ -15,6 +17,9 @@ MUS_FIG = f"{FIG}/muscles"
 OCP_DIR = f"results/ocp/{STUDY}"
 OCP_VARIANTS = ("aom", "amm-cr", "amm-fo", "amm-wen")
 STUDY_TASK = config["ocp"]["study_weights"]["task"]
+RSM = f"results/rsm/{STUDY}"
+RSM_TASK = config["rsm"]["task"]
+RSM_VARIANTS = ["aom"] + [f"amm-{c}" for c in config["rsm"]["step2"]["costs"]]
 ENV = "../../envs/exomuscle.yaml"
 # Committed inputs that change results: declared as inputs so that editing one reruns what reads it.
 MODEL_RESOURCES = ["resources/model/upper_limb.yaml", "resources/anthropometry/de_leva_1996.csv"]
@@ -124,10 +129,18 @@ def ocp_solver_params():
 
 
 def design_points(wildcards):
-    """Number of points of a design; the study-weights design has one."""
-    if wildcards.design == "study_weights":
+    """Number of points a design solves, known from the config before the design exists: the study-weights and
+    verification designs have one; an RSM design its non-centre points and one centre point."""
+    from exomuscle.stages.rsm import design_kind, factors_of, solved_points
+
+    design, variant = wildcards.design, wildcards.variant
+    if design in ("study_weights", "rsm-verify"):
         return 1
-    raise ValueError(f"unknown design {wildcards.design!r}")
+    if re.fullmatch(r"rsm-it\d+", design):
+        return solved_points(design_kind(variant, config["rsm"]), len(factors_of(variant)))
+    if design == "rsm-bbd":
+        return solved_points("bbd", 3)
+    raise ValueError(f"unknown design {design!r}")
 
 
 def ocp_batches(wildcards):
@@ -137,3 +150,60 @@ def ocp_batches(wildcards):
 
 def ocp_outputs():
     return [f"{OCP_DIR}/study_weights_vs_thesis.csv"]
+
+
+def rsm_params(variant):
+    """What a variant's calibration reads of the config: step 1 never sees step 2's settings (and vice versa),
+    so editing one step reruns nothing of the other."""
+    from exomuscle.stages.rsm import responses_of
+
+    r = config["rsm"]
+    desirability = dict(r["desirability"], responses={k: r["desirability"]["responses"][k]
+                                                      for k in responses_of(variant)})
+    common = {"n_center": r["n_center"], "max_iterations": r["max_iterations"], "coding": r["coding"],
+              "desirability": desirability}
+    if variant == "aom":
+        return dict(common, step1=r["step1"])
+    return dict(common, step2={k: r["step2"][k] for k in ("design",)})
+
+
+def rsm_design_inputs(wildcards):
+    """Iteration 0 of step 1 reads only the config; of step 2, step 1's result and the p_Mu bound; a later
+    iteration, the previous iteration's decision."""
+    i = int(wildcards.i)
+    if i > 0:
+        return {"previous": f"{RSM}/{wildcards.variant}/it{i - 1}/decision.json"}
+    if wildcards.variant == "aom":
+        return {}
+    return {"step1": f"{RSM}/aom/final.json", "pmu_bound": f"{RSM}/{wildcards.variant}/pmu_bound.json"}
+
+
+def rsm_decisions(variant):
+    """decision.json of every iteration of a search, up to the final one (planned from the checkpoints)."""
+    paths, i = [], 0
+    while True:
+        path = checkpoints.rsm_fit.get(variant=variant, i=i).output.decision
+        paths.append(path)
+        if json.loads(Path(path).read_text())["final"]:
+            return paths
+        i += 1
+
+
+def rsm_summary_inputs(wildcards):
+    decisions = rsm_decisions(wildcards.variant)
+    out = {"decisions": decisions}
+    if json.loads(Path(decisions[-1]).read_text()).get("optimum"):
+        out["verification"] = f"{OCP_DIR}/{RSM_TASK}/{wildcards.variant}/rsm-verify/responses.csv"
+    if wildcards.variant != "aom":
+        out["pmu_bound"] = f"{RSM}/{wildcards.variant}/pmu_bound.json"
+    return out
+
+
+def rsm_bbd_outputs():
+    if not config["rsm"]["step2"]["compare_box_behnken"] or config["rsm"]["step2"]["design"] == "bbd":
+        return []
+    return [f"{RSM}/{v}/bbd/comparison.csv" for v in RSM_VARIANTS if v != "aom"]
+
+
+def rsm_outputs():
+    return ["results/rsm/optimal_weights.csv", f"{RSM}/calibration_vs_thesis.csv"]

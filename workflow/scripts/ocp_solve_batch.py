@@ -1,4 +1,9 @@
 """Rule ocp_solve_batch: solve one batch of design points with one NLP build."""
+import os
+
+# One job, one core: linear algebra must not spawn threads beyond the job's (parallel jobs would compete).
+os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakemake.threads)
+
 from exomuscle.logs import setup
 
 setup(snakemake.log[0])

@@ -1,0 +1,183 @@
+"""The weight-calibration stage (exomuscle.stages.rsm) on responses whose optimum is known.
+
+Responses are made from known quadratics of the coded weights, so the fit, the desirability optimum and the
+study's update rule (keep / x10 / /10) have exact expected outcomes; the p_Mu bound search runs on a stand-in
+OCP whose muscle term is known.
+"""
+import json
+from types import SimpleNamespace
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from exomuscle import doe
+from exomuscle.stages import rsm as stage
+
+# low 0: the desirability rises up to the responses' true minimum (with the observed minimum as low, every
+# point predicted below it has d = 1: a plateau)
+CFG = {"n_center": 5, "max_iterations": 4, "coding": "linear", "step1": {"p_T": [1.0, 1e2], "p_Q": [1e-6, 1e-4]},
+       "step2": {"design": "fcd"},
+       "desirability": {"threshold": 0.9, "scope": "space",
+                        "responses": {r: {"low": 0.0, "high": None, "shape": 1.0, "weight": 1.0}
+                                      for r in ("rmse_traj_mm", "iter", "rrmse_q_pct")}}}
+
+
+def designed(tmp_path, variant="aom", space=None, kind="fcd"):
+    space = space or {"p_T": (1.0, 1e2), "p_Q": (1e-6, 1e-4)}
+    paths = {k: str(tmp_path / f"{k}.{ext}") for k, ext in (("full", "csv"), ("ocp", "csv"), ("space", "json"))}
+    table = stage.write_design(space, kind, 5, variant, paths["full"], paths["ocp"], paths["space"], {})
+    return table, paths
+
+
+def solved(ocp_csv, response_fns, fail=()):
+    """Responses of the design's solved points from functions of the coded factors."""
+    points = pd.read_csv(ocp_csv)
+    full = pd.read_csv(ocp_csv.replace("ocp.csv", "full.csv")).set_index("point_id")
+    coded = full.loc[points["point_id"], [c for c in full if c.startswith("x_")]].to_numpy()
+    out = points.assign(status="Solve_Succeeded", success=True, wall_s=0.5, T=1.0, Q=np.linspace(1, 2, len(points)),
+                        Mu=0.0, objective=1.0, rrmse_q_pct=np.nan)
+    for name, fn in response_fns.items():
+        out[name] = fn(coded)
+    for pid in fail:
+        out.loc[out["point_id"] == pid, ["status", "success"]] = ["Maximum_Iterations_Exceeded", False]
+    return out
+
+
+def fit(tmp_path, paths, responses, variant="aom", iteration=0, fail=()):
+    table = solved(paths["ocp"], responses, fail)
+    responses_csv = tmp_path / "responses.csv"
+    table.to_csv(responses_csv, index=False)
+    return stage.fit_iteration(paths["full"], str(responses_csv), paths["space"], variant, iteration, CFG,
+                               str(tmp_path / "fit"), str(tmp_path / "decision.json"))
+
+
+def test_design_solves_the_centre_once_and_keeps_the_replicates(tmp_path):
+    table, paths = designed(tmp_path)
+    to_solve = pd.read_csv(paths["ocp"])
+    assert len(table) == 13 and len(to_solve) == 9 == stage.solved_points("fcd", 2)
+    assert list(to_solve.columns) == ["point_id", "p_T", "p_Q", "p_Mu"] and (to_solve["p_Mu"] == 0).all()
+    assert stage.solved_points("fcd", 3) == 15 and stage.solved_points("bbd", 3) == 13
+    centre = table[table["type"] == "center"]
+    assert centre["p_T"].iloc[0] == pytest.approx(50.5)  # Eq. 4.10: linear between the bounds
+    assert centre["replicate_of"].notna().sum() == 4
+
+
+def test_replicates_take_the_responses_of_the_point_they_copy(tmp_path):
+    table, paths = designed(tmp_path)
+    responses = solved(paths["ocp"], {"rmse_traj_mm": lambda x: 1 + x[:, 0], "iter": lambda x: 10 + x[:, 1]})
+    full = stage.with_responses(table, responses)
+    centre = full[full["type"] == "center"]
+    assert len(centre) == 5 and centre["rmse_traj_mm"].nunique() == 1
+    with pytest.raises(ValueError, match="no solve for design points"):
+        stage.with_responses(table, responses.iloc[1:])
+
+
+def test_interior_optimum_keeps_the_space_and_converges(tmp_path):
+    _, paths = designed(tmp_path)
+    # minimum of both at coded (0.3, -0.4): exactly quadratic, so the fit is exact
+    d = fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
+                              "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
+    assert d["converged"] and d["final"] and d["next_space"] is None
+    assert d["optimum"]["coded"]["x_pT"] == pytest.approx(0.3, abs=0.01)
+    assert d["optimum"]["coded"]["x_pQ"] == pytest.approx(-0.4, abs=0.01)
+    assert d["optimum"]["actual"]["p_T"] == pytest.approx(doe.code_to_actual(0.3, 1, 1e2), rel=0.01)
+    assert d["fit"]["rmse_traj_mm"]["r2"] == pytest.approx(1.0)
+    saved = json.loads((tmp_path / "decision.json").read_text())
+    assert saved["converged"] is True
+    for name in ("coefficients.csv", "anova.csv", "fit.json", "design_responses.csv", "optimum.csv",
+                 "profiles.png", "residuals.png", "full_vs_reduced.csv"):
+        assert (tmp_path / "fit" / name).exists(), name
+
+
+def test_optimum_at_the_upper_bound_multiplies_that_factor_by_ten(tmp_path):
+    _, paths = designed(tmp_path)
+    # both decrease with p_T (optimum at its upper bound), p_Q's optimum inside
+    d = fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 2 - x[:, 0] + (x[:, 1] - 0.2) ** 2,
+                              "iter": lambda x: 30 - 5 * x[:, 0] + 4 * (x[:, 1] - 0.2) ** 2})
+    assert not d["converged"] and not d["final"]
+    assert d["next_space"]["p_T"] == pytest.approx([10.0, 1e3])
+    assert d["next_space"]["p_Q"] == pytest.approx([1e-6, 1e-4])
+    assert "multiplied by 10" in d["reasons"]["p_T"] and "kept" in d["reasons"]["p_Q"]
+
+
+def test_the_last_iteration_stops_unconverged(tmp_path):
+    _, paths = designed(tmp_path)
+    d = fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 2 - x[:, 0], "iter": lambda x: 30 - 5 * x[:, 0]},
+            iteration=CFG["max_iterations"] - 1)
+    assert d["final"] and not d["converged"] and "max_iterations" in d["reason"]
+
+
+def test_a_failed_solve_stops_the_search_and_is_named(tmp_path):
+    _, paths = designed(tmp_path)
+    d = fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 1 + x[:, 0] ** 2, "iter": lambda x: 10 + x[:, 1] ** 2},
+            fail=(3,))
+    assert d["final"] and not d["converged"] and d.get("optimum") is None
+    assert "point 3 (Maximum_Iterations_Exceeded)" in d["reason"]
+    with pytest.raises(ValueError, match="without an optimum"):
+        stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "v.csv"))
+
+
+def test_a_constant_response_is_left_out_of_the_desirability(tmp_path):
+    _, paths = designed(tmp_path)
+    d = fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + x[:, 1] ** 2,
+                              "iter": lambda x: np.full(len(x), 6.0)})
+    assert "iter" in d["skipped_responses"] and set(d["optimum"]["predicted"]) == {"rmse_traj_mm"}
+
+
+def test_summary_and_verification_rsd(tmp_path):
+    _, paths = designed(tmp_path)
+    fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
+                          "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
+    stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "verify.csv"))
+    point = pd.read_csv(tmp_path / "verify.csv")
+    assert len(point) == 1 and point["p_Mu"].iloc[0] == 0
+    verification = point.assign(status="Solve_Succeeded", success=True, wall_s=0.4, rmse_traj_mm=0.6, iter=20)
+    verification.to_csv(tmp_path / "verify_responses.csv", index=False)
+    final = stage.summarise([str(tmp_path / "decision.json")], str(tmp_path / "verify_responses.csv"), "aom",
+                            str(tmp_path / "final.json"), str(tmp_path / "history.csv"), str(tmp_path / "ver.csv"))
+    # Eq. 4.15: RSD of (predicted 0.5, solved 0.6) = std([0.5, 0.6], ddof=1) / 0.55
+    assert final["rsd_pct"]["rmse_traj_mm"] == pytest.approx(100 * np.std([0.5, 0.6], ddof=1) / 0.55, rel=1e-3)
+    assert final["rsd_pct"]["iter"] == pytest.approx(0.0, abs=1e-6)
+    assert final["n_solves"] == 10 and final["converged"]
+    assert len(pd.read_csv(tmp_path / "history.csv")) == 1
+
+
+class StandInOCP:
+    """Mu = 1 whatever p_Mu: p_Mu·Mu = p_Mu."""
+
+    def __init__(self):
+        self.calls = []
+
+    def solve(self, p_T, p_Q, p_Mu):
+        self.calls.append(p_Mu)
+        return SimpleNamespace(w=np.zeros(1), success=True, status="Solve_Succeeded", iterations=3)
+
+    def terms_fn(self, w):
+        return np.array([0.0, 0.0, 1.0])
+
+
+def test_pmu_bound_is_the_first_power_of_ten_reaching_the_torque_term(tmp_path):
+    ocp = StandInOCP()
+    out = stage.search_pmu_bound(ocp, 6.3e3, 1.6e-5, 2.8e-4, -9, 2, str(tmp_path / "b.csv"), str(tmp_path / "b.json"))
+    assert out["p_Mu_upper"] == pytest.approx(1e-3) and out["initial_space"] == pytest.approx([1e-5, 1e-3])
+    assert ocp.calls == pytest.approx([10.0 ** e for e in range(-9, -2)])
+    with pytest.raises(ValueError, match="widen rsm.step2.pmu_search"):
+        stage.search_pmu_bound(StandInOCP(), 1, 1, 2.8e-4, -9, -5, str(tmp_path / "c.csv"), str(tmp_path / "c.json"))
+
+
+def test_step2_starts_on_step1s_final_space_and_the_bound():
+    step1 = {"final_space": {"p_T": [1e2, 1e4], "p_Q": [1e-6, 1e-4]}}
+    space = stage.first_space("amm-cr", CFG, step1, {"p_Mu_upper": 1e-7})
+    assert space == {"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4), "p_Mu": pytest.approx((1e-9, 1e-7))}
+    assert stage.first_space("aom", CFG, None, None) == {"p_T": (1.0, 1e2), "p_Q": (1e-6, 1e-4)}
+
+
+def test_log10_coding_samples_every_decade_evenly(tmp_path):
+    space = {"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4)}
+    paths = {k: str(tmp_path / f"{k}.{ext}") for k, ext in (("full", "csv"), ("ocp", "csv"), ("space", "json"))}
+    table = stage.write_design(space, "fcd", 5, "aom", paths["full"], paths["ocp"], paths["space"], {}, "log10")
+    centre = table[table["type"] == "center"].iloc[0]
+    assert centre["p_T"] == pytest.approx(1e3) and centre["p_Q"] == pytest.approx(1e-5)
+    assert doe.actual_to_coded(1e3, 1e2, 1e4, coding="log10") == pytest.approx(0.0)
+    assert doe.code_to_actual(0.5, 1e2, 1e4, coding="log10") == pytest.approx(10 ** 3.5)

@@ -1,0 +1,351 @@
+"""RSM stage: the study's weight calibration (ch. 4.1.2), one iteration of the design-space search at a time.
+
+Step 1 calibrates (p_T, p_Q) with the arm-only model; step 2, for each muscle cost, (p_T, p_Q, p_Mu) with the
+arm-and-muscles model, p_T and p_Q on step 1's final space and p_Mu from the bound search of Table 4.6. An
+iteration is: a design over the current space (`write_design`), its solves (the OCP stage, one job per batch of
+points), a fit with its desirability optimum and the study's update rule (`fit_iteration`, whose decision.json
+says whether the search goes on). Snakemake plans the next iteration from that decision (a checkpoint).
+
+Replicated centre points are identical deterministic solves: the OCP stage solves the first centre point only
+and the design table keeps the replicates, which take its responses (pure error 0, as in the study).
+"""
+from __future__ import annotations
+
+import json
+import logging
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from exomuscle import doe, rsm
+from exomuscle.io import write_table_csv
+from exomuscle.paths import resource
+
+log = logging.getLogger(__name__)
+STEP1_VARIANT = "aom"
+RESPONSES = {"aom": ("rmse_traj_mm", "iter")}
+MUSCLE_RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")
+SIMILAR_RSD_PCT = 10.0  # the study: predicted and solved responses are similar below 10 % RSD
+SOLVE_COLUMNS = ["status", "success", "iter", "wall_s", "rmse_traj_mm", "rrmse_q_pct", "T", "Q", "Mu", "objective"]
+
+
+def factors_of(variant: str) -> tuple[str, ...]:
+    return ("p_T", "p_Q") if variant == STEP1_VARIANT else ("p_T", "p_Q", "p_Mu")
+
+
+def responses_of(variant: str) -> tuple[str, ...]:
+    return RESPONSES.get(variant, MUSCLE_RESPONSES)
+
+
+def design_kind(variant: str, rsm_cfg: dict) -> str:
+    """Step 1 has two factors: always the face-centred design (Box-Behnken needs three)."""
+    return "fcd" if variant == STEP1_VARIANT else rsm_cfg["step2"]["design"]
+
+
+def solved_points(kind: str, k: int) -> int:
+    """Points a design solves: its non-centre points and one centre point (the replicates are copies)."""
+    coded = doe.face_centred_ccd(k, 1) if kind == "fcd" else doe.box_behnken(k, 1)
+    return len(coded)
+
+
+# --- designs -----------------------------------------------------------------------------------------------
+def write_design(space: dict[str, tuple[float, float]], kind: str, n_center: int, variant: str, full_csv: str,
+                 ocp_csv: str, space_json: str, origin: dict, coding: str = "linear") -> pd.DataFrame:
+    """The design over `space` (full, with its replicates, in the study's run order) and the points to solve."""
+    factors = {f: tuple(space[f]) for f in factors_of(variant)}
+    fixed = {} if "p_Mu" in factors else {"p_Mu": 0.0}
+    table = doe.design_table(kind, factors, n_center, fixed=fixed, coding=coding)
+    write_table_csv(full_csv, table)
+    write_table_csv(ocp_csv, table[table["replicate_of"].isna()][["point_id", "p_T", "p_Q", "p_Mu"]])
+    Path(space_json).write_text(json.dumps({"variant": variant, "kind": kind, "n_center": n_center, "coding": coding,
+                                            "space": {f: list(b) for f, b in factors.items()}, **origin},
+                                           indent=1) + "\n")
+    return table
+
+
+def first_space(variant: str, rsm_cfg: dict, step1_final: dict | None, pmu_bound: dict | None) -> dict:
+    """Iteration 0: step 1 from the config; step 2 on step 1's final (p_T, p_Q) space and [bound/100, bound]."""
+    if variant == STEP1_VARIANT:
+        return {f: tuple(rsm_cfg["step1"][f]) for f in ("p_T", "p_Q")}
+    if step1_final is None or pmu_bound is None:
+        raise ValueError(f"{variant}: step 2 needs step 1's final space and the p_Mu bound")
+    bound = pmu_bound["p_Mu_upper"]
+    return {"p_T": tuple(step1_final["final_space"]["p_T"]), "p_Q": tuple(step1_final["final_space"]["p_Q"]),
+            "p_Mu": (bound / 100.0, bound)}
+
+
+# --- one iteration's fit and decision ----------------------------------------------------------------------
+def with_responses(design: pd.DataFrame, solved: pd.DataFrame) -> pd.DataFrame:
+    """The full design with every run's responses; replicates take those of the point they replicate."""
+    solved = solved.set_index("point_id")
+    source = design["replicate_of"].fillna(design["point_id"]).astype(int)
+    missing = sorted(set(source) - set(solved.index))
+    if missing:
+        raise ValueError(f"no solve for design points {missing}")
+    out = design.copy()
+    for col in SOLVE_COLUMNS:
+        out[col] = solved.loc[source, col].to_numpy()
+    return out
+
+
+def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dict) -> tuple[dict, dict]:
+    """Per response: its Desirability (low/high from the config, else the observed range), or the reason it is
+    left out (a response that does not vary carries no information: d would be 1 everywhere)."""
+    specs, skipped = {}, {}
+    for r in responses:
+        c = cfg["responses"][r]
+        if table[r].nunique() == 1:
+            skipped[r] = f"{r} is {table[r].iloc[0]:g} at every run: not fitted, left out of the desirability"
+            continue
+        low = table[r].min() if c.get("low") is None else c["low"]
+        high = table[r].max() if c.get("high") is None else c["high"]
+        if not high > low:
+            raise ValueError(f"rsm.desirability.responses.{r}: high ({high:g}) must exceed low ({low:g})")
+        specs[r] = rsm.Desirability(low=float(low), high=float(high), s=c["shape"], weight=c["weight"])
+    return specs, skipped
+
+
+def write_fit(fits: dict, out: Path) -> None:
+    """coefficients.csv, anova.csv, residuals.csv, fit.json and residuals.png of a set of fits."""
+    out.mkdir(parents=True, exist_ok=True)
+    coefficients = pd.concat([f.coefficients() for f in fits.values()], ignore_index=True)
+    write_table_csv(out / "coefficients.csv", coefficients[["response", "term", "estimate", "std_err", "p_value"]])
+    write_table_csv(out / "anova.csv", pd.concat([rsm.anova(f) for f in fits.values()], ignore_index=True))
+    write_table_csv(out / "residuals.csv", pd.concat([rsm.residual_diagnostics(f) for f in fits.values()],
+                                                      ignore_index=True))
+    (out / "fit.json").write_text(json.dumps(rsm.fit_summary(fits), indent=1) + "\n")
+    rsm.plot_residuals(fits.values(), out / "residuals.png")
+
+
+def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant: str, iteration: int,
+                  rsm_cfg: dict, fit_dir: str, decision_json: str) -> dict:
+    """Fit, optimise the desirability, apply the update rule; decision.json says what happens next.
+
+    A failed solve stops the search (its point cannot enter a regression): the decision records the failed
+    points and their status, `final` is true and `converged` false."""
+    out = Path(fit_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    space_info = json.loads(Path(space_json).read_text())
+    space = {f: tuple(b) for f, b in space_info["space"].items()}
+    table = with_responses(pd.read_csv(design_csv), pd.read_csv(responses_csv))
+    write_table_csv(out / "design_responses.csv", table)
+    decision = {"variant": variant, "iteration": iteration, "kind": space_info["kind"], "space": space,
+                "n_runs": len(table), "n_solved": int(table["replicate_of"].isna().sum()),
+                "solve_wall_s": float(table.loc[table["replicate_of"].isna(), "wall_s"].sum())}
+    failed = table[~table["success"].astype(bool) & table["replicate_of"].isna()]
+    if len(failed):
+        decision.update(final=True, converged=False, next_space=None,
+                        reason="solves failed: " + ", ".join(f"point {p} ({s})" for p, s in
+                                                            zip(failed["point_id"], failed["status"])))
+        log.error("%s iteration %d: %s", variant, iteration, decision["reason"])
+        return _write_decision(decision_json, decision)
+    coded = [doe.coded_name(f) for f in space]
+    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
+    if not specs:
+        raise ValueError(f"{variant} iteration {iteration}: no response varies over the design")
+    fits = rsm.fit_responses(table, coded, list(specs))
+    write_fit(fits, out)
+    used = fits
+    coding = space_info["coding"]
+    optimum = rsm.optimize_desirability(used, specs, space, coding=coding)
+    write_table_csv(out / "optimum.csv", optimum.to_frame())
+    rsm.plot_profiles(used, optimum, out / "profiles.png")
+    _, both = rsm.full_vs_reduced(used, specs, space, coding=coding)
+    write_table_csv(out / "full_vs_reduced.csv", both)
+    new_space, reasons = rsm.update_space(space, optimum, rsm_cfg["desirability"]["threshold"],
+                                          scope=rsm_cfg["desirability"]["scope"])
+    converged = all(tuple(new_space[f]) == tuple(space[f]) for f in space)
+    last = iteration + 1 >= rsm_cfg["max_iterations"]
+    decision.update(
+        final=converged or last, converged=converged, next_space=None if converged else new_space,
+        reasons=reasons, skipped_responses=skipped,
+        reason=("no factor changes: the search has converged" if converged else
+                f"max_iterations ({rsm_cfg['max_iterations']}) reached before convergence" if last else
+                "a factor's optimum sits at a bound: next iteration"),
+        optimum={"coded": optimum.coded, "actual": optimum.actual, "desirability": optimum.desirability,
+                 "predicted": {r: v["predicted"] for r, v in optimum.responses.items()},
+                 "at_bound": optimum.at_bound, "space_min_desirability": optimum.space_min},
+        fit={r: {"r2": f.r2, "r2_adj": f.r2_adj} for r, f in fits.items()},
+        lowest_pQ_Q=float((table["p_Q"] * table["Q"]).min()))
+    log.info("%s iteration %d: D = %.3f at %s; %s", variant, iteration, optimum.desirability, optimum.actual,
+             decision["reason"])
+    return _write_decision(decision_json, decision)
+
+
+def _write_decision(path: str, decision: dict) -> dict:
+    Path(path).write_text(json.dumps(_jsonable(decision), indent=1) + "\n")
+    return decision
+
+
+def _jsonable(x):
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, (np.floating, float)):
+        return None if not math.isfinite(float(x)) else float(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.bool_):
+        return bool(x)
+    return x
+
+
+# --- the verification run and the summary of a search ------------------------------------------------------
+def write_verification_design(decision_json: str, out_csv: str) -> None:
+    """One point at the final desirability optimum."""
+    d = json.loads(Path(decision_json).read_text())
+    if d.get("optimum") is None:
+        raise ValueError(f"{decision_json}: the search ended without an optimum ({d['reason']})")
+    w = {"p_Mu": 0.0, **d["optimum"]["actual"]}
+    write_table_csv(out_csv, pd.DataFrame([{"point_id": 0, "p_T": w["p_T"], "p_Q": w["p_Q"], "p_Mu": w["p_Mu"]}]))
+
+
+def summarise(decision_jsons: list[str], verification_csv: str | None, variant: str, out_json: str,
+              history_csv: str, verification_out: str, pmu_bound_json: str | None = None) -> dict:
+    """final.json (final space, optimum, RSD of the verification), history.csv (one row per iteration) and
+    verification.csv (predicted beside solved, as Tables 4.4 and 4.12)."""
+    decisions = [json.loads(Path(p).read_text()) for p in decision_jsons]
+    last = decisions[-1]
+    rows = []
+    for d in decisions:
+        row = {"iteration": d["iteration"], "kind": d["kind"], "n_runs": d["n_runs"], "n_solved": d["n_solved"],
+               "solve_wall_s": d["solve_wall_s"], "decision": d["reason"]}
+        for f, (lo, hi) in d["space"].items():
+            row[f"{f}_low"], row[f"{f}_high"] = lo, hi
+        if d.get("optimum"):
+            row["desirability"] = d["optimum"]["desirability"]
+            row.update({f"{f}_opt": v for f, v in d["optimum"]["actual"].items()})
+            row.update({f"{f}_reason": r for f, r in d["reasons"].items()})
+        rows.append(row)
+    write_table_csv(history_csv, pd.DataFrame(rows))
+    final = {"variant": variant, "iterations": len(decisions), "converged": last["converged"],
+             "reason": last["reason"], "final_space": last["space"], "optimum": last.get("optimum"),
+             "lowest_pQ_Q": last.get("lowest_pQ_Q"),
+             "n_solves": int(sum(d["n_solved"] for d in decisions)),
+             "solve_wall_s": float(sum(d["solve_wall_s"] for d in decisions))}
+    if pmu_bound_json:
+        bound = json.loads(Path(pmu_bound_json).read_text())
+        final.update(p_Mu_upper_bound=bound["p_Mu_upper"], n_solves_bound_search=bound["n_solves"])
+    ver_rows = []
+    if verification_csv and last.get("optimum"):
+        solved = pd.read_csv(verification_csv).iloc[0]
+        final["verification"] = {"status": solved["status"], "success": bool(solved["success"]),
+                                 "wall_s": float(solved["wall_s"])}
+        final["n_solves"] += 1
+        for r, predicted in last["optimum"]["predicted"].items():
+            value = float(solved[r])
+            # |RSD|: a quadratic model can predict below zero, which makes Eq. 4.15 negative
+            spread = abs(rsm.rsd(predicted, value))
+            ver_rows.append({"response": r, "predicted": predicted, "solved": value, "rsd_pct": spread,
+                             "similar": bool(spread < SIMILAR_RSD_PCT)})
+        final["rsd_pct"] = {row["response"]: row["rsd_pct"] for row in ver_rows}
+    write_table_csv(verification_out, pd.DataFrame(ver_rows, columns=["response", "predicted", "solved", "rsd_pct",
+                                                                      "similar"]))
+    Path(out_json).write_text(json.dumps(_jsonable(final), indent=1) + "\n")
+    return final
+
+
+# --- the p_Mu bound (Table 4.6) ----------------------------------------------------------------------------
+def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_exponent: int, last_exponent: int,
+                     out_csv: str, out_json: str) -> dict:
+    """p_Mu = 10^e, e = first, first + 1, ...: the first e whose p_Mu·Mu reaches the lowest p_Q·Q of step 1's
+    final design is the upper bound of p_Mu's initial space (the study's rule; p_T and p_Q at step 1's optimum).
+    A failed solve is recorded and the search goes on; no bound found is an error naming the range tried."""
+    rows, bound = [], None
+    for e in range(first_exponent, last_exponent + 1):
+        p_mu = 10.0 ** e
+        sol = ocp.solve(p_T, p_Q, p_mu)
+        mu = float(np.asarray(ocp.terms_fn(sol.w)).ravel()[2])
+        reached = bool(sol.success and p_mu * mu >= threshold)
+        rows.append({"p_Mu": p_mu, "Mu": mu, "p_Mu_Mu": p_mu * mu, "threshold_pQ_Q": threshold,
+                     "status": sol.status, "success": sol.success, "iter": sol.iterations, "reached": reached})
+        log.info("p_Mu 1e%d: p_Mu·Mu = %.3g (threshold %.3g), %s", e, p_mu * mu, threshold, sol.status)
+        if reached:
+            bound = p_mu
+            break
+    write_table_csv(out_csv, pd.DataFrame(rows))
+    if bound is None:
+        raise ValueError(f"no p_Mu in 1e{first_exponent}..1e{last_exponent} reaches p_Mu·Mu >= {threshold:.3g}: "
+                         "widen rsm.step2.pmu_search")
+    result = {"p_T": p_T, "p_Q": p_Q, "threshold_pQ_Q": threshold, "p_Mu_upper": bound,
+              "initial_space": [bound / 100.0, bound], "n_solves": len(rows)}
+    Path(out_json).write_text(json.dumps(result, indent=1) + "\n")
+    return result
+
+
+# --- Box-Behnken against the face-centred design -----------------------------------------------------------
+def compare_designs(bbd_design_csv: str, bbd_responses_csv: str, final_json: str, variant: str, rsm_cfg: dict,
+                    fit_dir: str, comparison_csv: str) -> pd.DataFrame:
+    """Fit the Box-Behnken design on the FCD's final space; its optimum beside the FCD's (same desirability
+    settings), and what it cost in solves."""
+    out = Path(fit_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    final = json.loads(Path(final_json).read_text())
+    space = {f: tuple(b) for f, b in final["final_space"].items()}
+    table = with_responses(pd.read_csv(bbd_design_csv), pd.read_csv(bbd_responses_csv))
+    write_table_csv(out / "design_responses.csv", table)
+    coded = [doe.coded_name(f) for f in space]
+    specs, _ = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
+    fits = rsm.fit_responses(table, coded, list(specs))
+    write_fit(fits, out)
+    optimum = rsm.optimize_desirability(fits, specs, space, coding=rsm_cfg["coding"])
+    rows = [{"design": "fcd", "runs": doe.face_centred_ccd(len(space), rsm_cfg["n_center"]).shape[0],
+             "solves": solved_points("fcd", len(space)), "desirability": final["optimum"]["desirability"],
+             **{f"{f}": v for f, v in final["optimum"]["actual"].items()},
+             **{f"{f}_coded": v for f, v in final["optimum"]["coded"].items()},
+             **{f"{r}_predicted": v for r, v in final["optimum"]["predicted"].items()}},
+            {"design": "bbd", "runs": len(table), "solves": int(table["replicate_of"].isna().sum()),
+             "desirability": optimum.desirability, **optimum.actual,
+             **{f"{f}_coded": v for f, v in optimum.coded.items()},
+             **{f"{r}_predicted": v["predicted"] for r, v in optimum.responses.items()}}]
+    df = pd.DataFrame(rows)
+    write_table_csv(comparison_csv, df)
+    return df
+
+
+# --- the calibrated weights beside the study's -------------------------------------------------------------
+OPTIMAL_WEIGHT_COLUMNS = ["model", "cost", "p_T", "p_Q", "p_Mu", "desirability", "rsd_rmse_traj_pct", "rsd_iter_pct",
+                          "rsd_rrmse_q_pct"]
+
+
+def optimal_weights(final_jsons: dict[str, str], study: str, out_csv: str, vs_thesis_csv: str) -> pd.DataFrame:
+    """results/rsm/optimal_weights.csv (our Table 4.13 with the verification RSDs of Tables 4.4/4.12), and every
+    number of the calibration beside the study's (resources/ocp/thesis_calibration.csv)."""
+    thesis = pd.read_csv(resource("ocp", "thesis_calibration.csv")).set_index("variant")
+    rows, compare = [], []
+    for variant, path in final_jsons.items():
+        final = json.loads(Path(path).read_text())
+        opt = final.get("optimum") or {}
+        w = {"p_Mu": 0.0, **(opt.get("actual") or {})}
+        coded = opt.get("coded") or {}
+        rsd = final.get("rsd_pct", {})
+        model, _, cost = variant.partition("-")
+        row = {"model": model, "cost": cost, "p_T": w.get("p_T"), "p_Q": w.get("p_Q"), "p_Mu": w["p_Mu"],
+               "desirability": opt.get("desirability"), "rsd_rmse_traj_pct": rsd.get("rmse_traj_mm"),
+               "rsd_iter_pct": rsd.get("iter"), "rsd_rrmse_q_pct": rsd.get("rrmse_q_pct"),
+               "converged": final["converged"], "iterations": final["iterations"], "n_solves": final["n_solves"],
+               "study": study}
+        rows.append(row)
+        t = thesis.loc[variant]
+        pair = {"variant": variant, "converged": final["converged"], "iterations": final["iterations"]}
+        for f in ("p_T", "p_Q", "p_Mu"):
+            pair[f], pair[f"thesis_{f}"] = w.get(f), t[f]
+            pair[f"x_{f.replace('_', '')}"], pair[f"thesis_x_{f.replace('_', '')}"] = \
+                coded.get(doe.coded_name(f)), t[f"x_{f.replace('_', '')}"]
+            lo_hi = final["final_space"].get(f)
+            pair[f"{f}_space"] = None if lo_hi is None else f"[{lo_hi[0]:.3g}, {lo_hi[1]:.3g}]"
+            pair[f"thesis_{f}_space"] = None if pd.isna(t[f"{f}_low"]) else f"[{t[f'{f}_low']:.3g}, {t[f'{f}_high']:.3g}]"
+        pair["p_Mu_upper_bound"], pair["thesis_p_Mu_upper_bound"] = final.get("p_Mu_upper_bound"), t["p_Mu_upper_bound"]
+        for r in MUSCLE_RESPONSES:
+            pair[f"predicted_{r}"] = (opt.get("predicted") or {}).get(r)
+            pair[f"thesis_predicted_{r}"] = t[f"predicted_{r}"]
+            key = {"rmse_traj_mm": "rmse_traj", "iter": "iter", "rrmse_q_pct": "rrmse_q"}[r]
+            pair[f"rsd_{key}_pct"], pair[f"thesis_rsd_{key}_pct"] = rsd.get(r), t[f"rsd_{key}_pct"]
+        compare.append(pair)
+    df = pd.DataFrame(rows)
+    write_table_csv(out_csv, df[OPTIMAL_WEIGHT_COLUMNS + ["converged", "iterations", "n_solves", "study"]])
+    write_table_csv(vs_thesis_csv, pd.DataFrame(compare))
+    return df

@@ -1,0 +1,9 @@
+"""Rule rsm_summary: a search's history, its final space and optimum, and the verification (RSD)."""
+from exomuscle.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.stages.rsm import summarise  # noqa: E402
+
+i, o = snakemake.input, snakemake.output
+summarise(list(i.decisions), i.get("verification"), snakemake.wildcards.variant, o.final, o.history,
+          o.verification, i.get("pmu_bound"))
