@@ -151,7 +151,7 @@ class StandInOCP:
 
     def solve(self, p_T, p_Q, p_Mu):
         self.calls.append(p_Mu)
-        return SimpleNamespace(w=np.zeros(1), success=True, status="Solve_Succeeded", iterations=3)
+        return SimpleNamespace(w=np.zeros(1), success=True, status="Solve_Succeeded", iterations=3, wall_s=0.1)
 
     def terms_fn(self, w):
         return np.array([0.0, 0.0, 1.0])

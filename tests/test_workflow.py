@@ -139,3 +139,76 @@ def test_cli_reports_missing_kinematics(workflow_run):
                            "--model", "aom", "--pT", "1", "--pQ", "1", "--out", "x"], cwd=workflow_run,
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "nosuchstudy" in proc.stderr and "kinematics" in proc.stderr
+
+
+RSM_TINY = {"ocp": {"n_intervals": 8, "points_per_job": 8},
+            "rsm": {"n_center": 3, "max_iterations": 2, "step2": {"costs": ["cr"], "compare_box_behnken": False}}}
+
+
+def _rsm_jobs(workdir: Path, override: dict) -> list[dict]:
+    """Jobs a dry run of the calibration plans, each as its wildcards plus the rule."""
+    extra = workdir / "rsm_override.yaml"
+    extra.write_text(yaml.safe_dump(override))
+    out = _snakemake(workdir, "rsm", "-n", "--configfile", "tiny.yaml", "rsm_tiny.yaml", str(extra))
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
+        rule = re.match(r"(?:local)?rule (\w+):", block)
+        wildcards = re.search(r"wildcards: (.*)", block)
+        if rule:
+            jobs.append({"rule": rule.group(1), **dict(kv.split("=", 1) for kv in
+                                                       (wildcards.group(1).split(", ") if wildcards else []))})
+    return jobs
+
+
+@pytest.fixture(scope="module")
+def rsm_run(workflow_run) -> Path:
+    """The whole calibration (step 1 and step 2 with Crowninshield) on a coarse grid of the tiny study."""
+    (workflow_run / "rsm_tiny.yaml").write_text(yaml.safe_dump(RSM_TINY))
+    _snakemake(workflow_run, "rsm", "--configfile", "tiny.yaml", "rsm_tiny.yaml")
+    return workflow_run
+
+
+def test_calibration_end_to_end(rsm_run):
+    weights = pd.read_csv(rsm_run / "results" / "rsm" / "optimal_weights.csv")
+    assert list(weights.columns[:9]) == ["model", "cost", "p_T", "p_Q", "p_Mu", "desirability", "rsd_rmse_traj_pct",
+                                         "rsd_iter_pct", "rsd_rrmse_q_pct"]
+    assert list(weights["model"]) == ["aom", "amm"] and weights["cost"].fillna("").tolist() == ["", "cr"]
+    rsm_dir = rsm_run / "results" / "rsm" / "tiny"
+    for variant, factors in (("aom", 2), ("amm-cr", 3)):
+        final = json.loads((rsm_dir / variant / "final.json").read_text())
+        assert 1 <= final["iterations"] <= 2
+        history = pd.read_csv(rsm_dir / variant / "history.csv")
+        assert len(history) == final["iterations"]
+        for i in range(final["iterations"]):
+            design = pd.read_csv(rsm_dir / variant / f"it{i}" / "design.csv")
+            assert len(design) == 2 ** factors + 2 * factors + 3  # cube, axial, centre points
+            solved = pd.read_csv(rsm_run / "results" / "ocp" / "tiny" / "efe" / variant / f"rsm-it{i}" /
+                                 "responses.csv")
+            assert len(solved) == len(design) - 2  # the centre replicates are copies
+            decision = json.loads((rsm_dir / variant / f"it{i}" / "decision.json").read_text())
+            assert decision["final"] == (i == final["iterations"] - 1)
+        # the weights inside the final space, the verification solved at them
+        row = weights.iloc[0 if variant == "aom" else 1]
+        for f in ("p_T", "p_Q"):
+            low, high = final["final_space"][f]
+            assert low <= row[f] <= high
+        assert final["verification"]["success"]
+    bound = pd.read_csv(rsm_dir / "amm-cr" / "pmu_bound.csv")
+    assert bound["reached"].iloc[-1] and not bound["reached"].iloc[:-1].any()
+    assert json.loads((rsm_dir / "amm-cr" / "final.json").read_text())["final_space"]["p_Mu"][1] == \
+        pytest.approx(bound["p_Mu"].iloc[-1])
+
+
+def test_calibration_reruns_nothing_when_unchanged(rsm_run):
+    assert [j for j in _rsm_jobs(rsm_run, {}) if j["rule"] != "rsm"] == []
+
+
+def test_a_step2_setting_reruns_nothing_of_step1(rsm_run):
+    jobs = _rsm_jobs(rsm_run, {"rsm": {"step2": {"pmu_search": {"first_exponent": -11}}}})
+    assert any(j["rule"] == "rsm_pmu_bound" for j in jobs)
+    assert not [j for j in jobs if j.get("variant") == "aom"]
+
+
+def test_a_step1_setting_reruns_step1(rsm_run):
+    jobs = _rsm_jobs(rsm_run, {"rsm": {"step1": {"p_T": [2.0, 2.0e+2]}}})
+    assert any(j["rule"] == "rsm_design" and j.get("variant") == "aom" for j in jobs)

@@ -261,7 +261,8 @@ def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_expone
         mu = float(np.asarray(ocp.terms_fn(sol.w)).ravel()[2])
         reached = bool(sol.success and p_mu * mu >= threshold)
         rows.append({"p_Mu": p_mu, "Mu": mu, "p_Mu_Mu": p_mu * mu, "threshold_pQ_Q": threshold,
-                     "status": sol.status, "success": sol.success, "iter": sol.iterations, "reached": reached})
+                     "status": sol.status, "success": sol.success, "iter": sol.iterations,
+                     "wall_s": sol.wall_s, "reached": reached})
         log.info("p_Mu 1e%d: p_Mu·Mu = %.3g (threshold %.3g), %s", e, p_mu * mu, threshold, sol.status)
         if reached:
             bound = p_mu

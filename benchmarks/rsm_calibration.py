@@ -1,0 +1,68 @@
+"""Wall time of the whole weight calibration (both steps, every cost) on this machine, with its solves.
+
+Reruns the calibration of the default study from scratch with Snakemake (`snakemake rsm --forcerun rsm_design
+rsm_pmu_bound`: every design, solve, fit and verification of both steps; the kinematics are reused), then prints
+one row per model and cost: iterations of the design-space search, solves (designs, the p_Mu bound search, the
+verification, the Box-Behnken comparison), the summed wall time of those solves, and the total wall time of the
+whole run. It needs the kinematics of the default study: run `make reproduce` first.
+
+    .venv/bin/python benchmarks/rsm_calibration.py [--cores 2] [--configfile EXTRA.yaml ...]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from exomuscle.config import deep_merge, load_config
+from exomuscle.paths import REPO_ROOT
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--configfile", nargs="*", default=[], help="overrides on config/config.yaml")
+    args = parser.parse_args()
+    files = [str(REPO_ROOT / "config" / "config.yaml"), *args.configfile]
+    overrides = {}
+    for extra in args.configfile:
+        overrides = deep_merge(overrides, yaml.safe_load(Path(extra).read_text()) or {})
+    config = load_config(files[0], overrides)
+    command = [sys.executable, "-m", "snakemake", "rsm", "--cores", str(args.cores), "--forcerun", "rsm_design",
+               "rsm_pmu_bound", "--configfile", *files]
+    t0 = time.perf_counter()
+    proc = subprocess.run(command, cwd=REPO_ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode:
+        sys.exit(f"snakemake failed:\n{proc.stderr[-3000:]}")
+    rsm_dir = REPO_ROOT / "results" / "rsm" / config["study"]
+    ocp_dir = REPO_ROOT / "results" / "ocp" / config["study"] / config["rsm"]["task"]
+    print(f"# weight calibration, study {config['study']!r}, {args.cores} cores, coding {config['rsm']['coding']}")
+    print(f"{'model':>5} {'cost':>4} {'iterations':>10} {'converged':>9} {'solves':>6} {'solve s':>8}")
+    total_solves = 0
+    for variant in ["aom"] + [f"amm-{c}" for c in config["rsm"]["step2"]["costs"]]:
+        final = json.loads((rsm_dir / variant / "final.json").read_text())
+        solves = final["n_solves"] + final.get("n_solves_bound_search", 0)
+        solve_s = final["solve_wall_s"] + final.get("verification", {}).get("wall_s", 0.0)
+        bbd = ocp_dir / variant / "rsm-bbd" / "responses.csv"
+        if variant != "aom" and bbd.exists() and config["rsm"]["step2"]["compare_box_behnken"]:
+            table = pd.read_csv(bbd)
+            solves, solve_s = solves + len(table), solve_s + table["wall_s"].sum()
+        bound = rsm_dir / variant / "pmu_bound.csv"
+        if bound.exists():
+            solve_s += pd.read_csv(bound)["wall_s"].sum()
+        total_solves += solves
+        model, _, cost = variant.partition("-")
+        print(f"{model:>5} {cost or '-':>4} {final['iterations']:>10} {str(final['converged']):>9} {solves:>6} "
+              f"{solve_s:>8.1f}")
+    print(f"total: {total_solves} solves, {wall:.0f} s wall time ({wall / 60:.1f} min) for the whole calibration")
+
+
+if __name__ == "__main__":
+    main()
