@@ -98,3 +98,37 @@ def test_warm_start_from_the_solution_converges_at_once(model, efe_data):
     assert dU[:ocp.n].max() < 1e-3  # N·m
     # the force sharing is flat (a 0.1 N change moves the objective by ~1e-9 of itself): per mille of F_max
     assert (dU[ocp.n:] / ocp.fmax[:, None]).max() < 1e-3
+
+
+@pytest.mark.parametrize("model_name,cost", [("amm", "cr"), ("amm", "wen"), ("aom", "cr")])
+def test_derivatives_match_finite_differences(model, efe_data, rng, model_name, cost):
+    """Directional central differences of f, g and ∇f against grad·v, J·v and H·v (independent of AD)."""
+    ocp = OCP(model, efe_data, settings(model_name, cost, codegen=False))
+    d = ocp.derivative_fns
+    x, p, lam_f, lam_g = random_point(ocp, rng)
+    scale = np.maximum(np.abs(x), 1e-3)
+    v = rng.standard_normal(x.size) * scale
+    h = 1e-6
+
+    def f_grad(y):
+        f, g = d["grad_f"](y, p)
+        return float(f), np.asarray(g).ravel()
+
+    def g_of(y):
+        return np.asarray(d["jac_g"](y, p)[0]).ravel()
+
+    f0, grad = f_grad(x)
+    fd_f = (f_grad(x + h * v)[0] - f_grad(x - h * v)[0]) / (2 * h)
+    assert fd_f == pytest.approx(grad @ v, rel=1e-5, abs=1e-9 * abs(f0))
+    J = d["jac_g"](x, p)[1]
+    fd_g = (g_of(x + h * v) - g_of(x - h * v)) / (2 * h)
+    assert relative_error(fd_g, J @ v) < 1e-5
+    # the Lagrangian's Hessian (upper triangle stored) times v against differences of its gradient
+    H = np.asarray(ca.densify(d["hess_lag"](x, p, lam_f, lam_g)))
+    H = H + np.triu(H, 1).T
+
+    def lagrangian_gradient(y):
+        return lam_f * f_grad(y)[1] + np.asarray(ca.densify(d["jac_g"](y, p)[1])).T @ lam_g
+
+    fd_h = (lagrangian_gradient(x + h * v) - lagrangian_gradient(x - h * v)) / (2 * h)
+    assert relative_error(fd_h, H @ v) < 1e-4

@@ -112,7 +112,8 @@ class OCPSettings:
             raise ValueError(f"derivatives {self.derivatives!r} is not one of {DERIVATIVES}")
 
 
-# Measured on E.FE, N=50, against tol=1e-9 solutions (benchmarks/ocp_levers.py, sections options and design):
+# Measured on E.FE, N=50, controls per interval, against tol=1e-9 solutions (benchmarks/ocp_levers.py, sections
+# options and design):
 # the adaptive barrier update takes 15 iterations instead of 30 (Cr) and 16 instead of 33 (Fo) and lands closer to
 # the tight solution (max |dF| 0.3 N and 1.9 N, against 2.4 N and 30 N for the monotone update at the same tol;
 # over the study's final designs, Tables 4.7-4.8, at most 6 N and 10 N against up to 25 N and 307 N). Without
@@ -121,10 +122,11 @@ class OCPSettings:
 DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver": "mumps",
                  "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
                  "mumps_mem_percent": 100, "mu_strategy": "adaptive", "sb": "yes"}
-# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces): the adaptive update ends in a
-# worse local minimum (objective 0.035 against 0.0281), so Wen keeps the monotone update. Even so, at tol 1e-6
-# where IPOPT stops depends on numerical details (objectives 0.0281-0.0325 for option sets that should not
-# matter, forces up to 370 N apart); only tol <= 1e-8 lands reproducibly on the tight solution.
+# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces) and IPOPT's end point depends on
+# the barrier path: on E.FE at the study's weights (controls at the collocation points) the monotone update
+# stops at objective 0.0212 in 76 iterations, tol 1e-9 at 0.0183, the adaptive update at 0.0145 (315
+# iterations), mu_init 1e-3 at 0.0132 (90), forces up to 515 N apart (benchmarks/ocp_levers.py --sections wen).
+# None is known to be the global minimum; the monotone update is kept as the fastest.
 COST_IPOPT = {"wen": {"mu_strategy": "monotone"}}
 # A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
 WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
