@@ -58,7 +58,7 @@ ocp:
   points_per_job: 4
   beta_elbow: 1000.0
   wen:
-    epsilon: 1.0e+12
+    epsilon: 1.0e+6
     torque: inverse_dynamics
   bounds:
     velocity_rad_s: 20.0

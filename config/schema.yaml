@@ -366,10 +366,10 @@ properties:
         default: {}
         properties:
           epsilon:
-            description: Smoothing of the cube root, s*(s^2+epsilon^2)^(-1/3), in the units of the sum of cubes ((N/m^2)^3); the real cube root has infinite slope at 0. The default (1e4 N/m^2)^3 smooths only where the net muscle stress is below 0.1 N/cm^2.
+            description: Smoothing of the cube root, s*(s^2+epsilon^2)^(-1/3), in the units of the sum of cubes ((N/m^2)^3); the real cube root has infinite slope at 0. The default (1e2 N/m^2)^3 smooths only where the net muscle stress is below 0.01 N/cm^2 (benchmarks/wen_smoothing.py - smaller is no slower, larger changes the forces).
             type: number
             exclusiveMinimum: 0
-            default: 1.0e+12
+            default: 1.0e+6
           torque:
             description: Elbow torque in the co-contraction factor x_s = 6.67 Q_E + 7.57 - inverse_dynamics (the identified net torque, a fixed input) or control (the residual torque Q_H of the problem).
             type: string

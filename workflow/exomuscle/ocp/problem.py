@@ -86,7 +86,7 @@ class OCPSettings:
     degree: int = 3
     controls: str = "collocation"    # Q_H, F_M at every collocation point, or "interval": constant per interval
     beta_elbow: float = 1000.0
-    wen_epsilon: float = 1e12  # (N/m²)³: the cube root is smoothed where the net stress is below 1e4 N/m²
+    wen_epsilon: float = 1e6  # (N/m²)³: the cube root is smoothed where the net stress is below 1e2 N/m²
     wen_torque: str = "inverse_dynamics"  # or "control": x_s from the residual elbow torque Q_H,E
     muscle_variant: str = "corrected"
     conditional_switch_deg: float = 2.0
