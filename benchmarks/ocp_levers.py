@@ -257,7 +257,7 @@ def design(study: Study, args) -> None:
     for cost in args.costs:
         if cost not in DESIGN_TABLES:
             continue
-        points = pd.read_csv(REPO_ROOT / "tests" / "data" / DESIGN_TABLES[cost], comment="#")
+        points = pd.read_csv(REPO_ROOT / "resources" / "thesis" / DESIGN_TABLES[cost], comment="#")
         points = points.drop_duplicates(["p_T", "p_Q", "p_Mu"])
         new, old = study.ocp(cost, args.intervals), study.ocp(cost, args.intervals, PREVIOUS)
         tight = study.ocp(cost, args.intervals, REFERENCE)

@@ -7,7 +7,7 @@ import pytest
 
 from exomuscle import doe
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "resources" / "thesis"
 
 
 def _read(name):

@@ -1,4 +1,4 @@
-"""RSM against the study's printed tables (see tests/data/README.md for sources and known inconsistencies)."""
+"""RSM against the study's printed tables (see resources/thesis/README.md for sources and known inconsistencies)."""
 import argparse
 import json
 from pathlib import Path
@@ -12,7 +12,7 @@ from scipy.optimize import linprog
 from exomuscle import rsm
 from exomuscle.cli_rsm import add_rsm_fit_parser
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "resources" / "thesis"
 F2 = ["x_pT", "x_pQ"]
 F3 = ["x_pT", "x_pQ", "x_pMu"]
 R2 = ["rmse_traj_mm", "iter"]

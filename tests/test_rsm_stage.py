@@ -167,7 +167,7 @@ def test_pmu_bound_is_the_first_power_of_ten_reaching_the_torque_term(tmp_path):
 
 
 def test_step2_starts_on_step1s_final_space_and_the_bound():
-    step1 = {"final_space": {"p_T": [1e2, 1e4], "p_Q": [1e-6, 1e-4]}}
+    step1 = {"space": {"p_T": [1e2, 1e4], "p_Q": [1e-6, 1e-4]}}
     space = stage.first_space("amm-cr", CFG, step1, {"p_Mu_upper": 1e-7})
     assert space == {"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4), "p_Mu": pytest.approx((1e-9, 1e-7))}
     assert stage.first_space("aom", CFG, None, None) == {"p_T": (1.0, 1e2), "p_Q": (1e-6, 1e-4)}
@@ -181,3 +181,22 @@ def test_log10_coding_samples_every_decade_evenly(tmp_path):
     assert centre["p_T"] == pytest.approx(1e3) and centre["p_Q"] == pytest.approx(1e-5)
     assert doe.actual_to_coded(1e3, 1e2, 1e4, coding="log10") == pytest.approx(0.0)
     assert doe.code_to_actual(0.5, 1e2, 1e4, coding="log10") == pytest.approx(10 ** 3.5)
+
+
+def test_final_iteration_beside_the_study(tmp_path):
+    """Every run, coefficient and R² of ours beside the study's; runs matched by coded point (Table 4.1's runs
+    5-8 are printed in another order than the study's regression used)."""
+    _, paths = designed(tmp_path)
+    fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
+                          "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
+    out = {k: str(tmp_path / f"{k}.csv") for k in ("design", "coefficients", "r2")}
+    stage.final_beside_thesis("aom", str(tmp_path / "fit"), out["design"], out["coefficients"], out["r2"])
+    design = pd.read_csv(out["design"])
+    assert len(design) == 13 and design["thesis_iter"].notna().all()
+    run5 = design[(design["x_pT"] == -1) & (design["x_pQ"] == 0)].iloc[0]
+    assert run5["thesis_run"] == 6 and run5["thesis_iter"] == 309  # relabelled: (x_pT, x_pQ) = (-1, 0)
+    coefficients = pd.read_csv(out["coefficients"], dtype={"thesis_estimate": str})
+    assert len(coefficients) == 12 and coefficients["thesis_estimate"].notna().all()
+    assert coefficients.set_index(["response", "term"]).loc[("iter", "x_pT"), "thesis_estimate"] == "-1.1e2"
+    r2 = pd.read_csv(out["r2"]).set_index("response")
+    assert r2.loc["iter", "thesis_r2_pct"] == 98.1 and r2.loc["rmse_traj_mm", "r2_pct"] == pytest.approx(100.0)

@@ -14,3 +14,9 @@ def setup(log_file: str | None, level: int = logging.INFO) -> None:
     logging.basicConfig(level=level, format="%(asctime)s %(levelname)s %(name)s: %(message)s",
                         handlers=handlers, force=True)
     logging.captureWarnings(True)
+    sys.excepthook = _log_uncaught
+
+
+def _log_uncaught(kind, value, traceback) -> None:
+    """An error that ends a job goes to its log file too, with its traceback, not only to the terminal."""
+    logging.getLogger("exomuscle").critical("the job failed", exc_info=(kind, value, traceback))

@@ -168,14 +168,15 @@ def rsm_params(variant):
 
 
 def rsm_design_inputs(wildcards):
-    """Iteration 0 of step 1 reads only the config; of step 2, step 1's result and the p_Mu bound; a later
-    iteration, the previous iteration's decision."""
+    """Iteration 0 of step 1 reads only the config; of step 2, step 1's last decision and the p_Mu bound; a
+    later iteration, the previous iteration's decision. (Step 2 reads step 1's decisions, not its summary, so
+    that a new summary or report of step 1 reruns nothing of step 2.)"""
     i = int(wildcards.i)
     if i > 0:
         return {"previous": f"{RSM}/{wildcards.variant}/it{i - 1}/decision.json"}
     if wildcards.variant == "aom":
         return {}
-    return {"step1": f"{RSM}/aom/final.json", "pmu_bound": f"{RSM}/{wildcards.variant}/pmu_bound.json"}
+    return {"step1": rsm_decisions("aom")[-1], "pmu_bound": f"{RSM}/{wildcards.variant}/pmu_bound.json"}
 
 
 def rsm_decisions(variant):
@@ -191,7 +192,7 @@ def rsm_decisions(variant):
 
 def rsm_summary_inputs(wildcards):
     decisions = rsm_decisions(wildcards.variant)
-    out = {"decisions": decisions}
+    out = {"decisions": decisions, "fit": str(Path(decisions[-1]).parent / "fit")}
     if json.loads(Path(decisions[-1]).read_text()).get("optimum"):
         out["verification"] = f"{OCP_DIR}/{RSM_TASK}/{wildcards.variant}/rsm-verify/responses.csv"
     if wildcards.variant != "aom":

@@ -82,6 +82,9 @@ rule rsm_summary:
         final=f"{RSM}/{{variant}}/final.json",
         history=f"{RSM}/{{variant}}/history.csv",
         verification=f"{RSM}/{{variant}}/verification.csv",
+        design_vs_thesis=f"{RSM}/{{variant}}/final_design_vs_thesis.csv",
+        coefficients_vs_thesis=f"{RSM}/{{variant}}/final_coefficients_vs_thesis.csv",
+        r2_vs_thesis=f"{RSM}/{{variant}}/final_r2_vs_thesis.csv",
     wildcard_constraints:
         variant="|".join(OCP_VARIANTS),
     log:
@@ -100,7 +103,7 @@ rule rsm_summary:
 rule rsm_pmu_bound:
     input:
         unpack(lambda w: ocp_task_inputs(RSM_TASK)),
-        step1=f"{RSM}/aom/final.json",
+        step1=lambda w: rsm_decisions("aom")[-1],
         resources=MUSCLE_RESOURCES,
     output:
         table=f"{RSM}/{{variant}}/pmu_bound.csv",

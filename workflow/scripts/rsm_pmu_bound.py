@@ -14,7 +14,7 @@ from exomuscle.stages.ocp import build  # noqa: E402
 from exomuscle.stages.rsm import search_pmu_bound  # noqa: E402
 
 i, p, o = snakemake.input, snakemake.params, snakemake.output
-step1 = json.loads(Path(i.step1).read_text())
+step1 = json.loads(Path(i.step1).read_text())  # step 1's last decision
 if not step1.get("optimum"):
     raise ValueError(f"{i.step1}: step 1 ended without an optimum ({step1['reason']}): no p_Mu bound")
 inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}

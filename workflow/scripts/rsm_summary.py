@@ -2,8 +2,9 @@
 from exomuscle.logs import setup
 
 setup(snakemake.log[0])
-from exomuscle.stages.rsm import summarise  # noqa: E402
+from exomuscle.stages.rsm import final_beside_thesis, summarise  # noqa: E402
 
 i, o = snakemake.input, snakemake.output
 summarise(list(i.decisions), i.get("verification"), snakemake.wildcards.variant, o.final, o.history,
           o.verification, i.get("pmu_bound"))
+final_beside_thesis(snakemake.wildcards.variant, i.fit, o.design_vs_thesis, o.coefficients_vs_thesis, o.r2_vs_thesis)

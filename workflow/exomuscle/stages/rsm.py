@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from exomuscle import doe, rsm
+from exomuscle import doe, rsm, thesis
 from exomuscle.io import write_table_csv
 from exomuscle.paths import resource
 
@@ -65,14 +65,15 @@ def write_design(space: dict[str, tuple[float, float]], kind: str, n_center: int
     return table
 
 
-def first_space(variant: str, rsm_cfg: dict, step1_final: dict | None, pmu_bound: dict | None) -> dict:
-    """Iteration 0: step 1 from the config; step 2 on step 1's final (p_T, p_Q) space and [bound/100, bound]."""
+def first_space(variant: str, rsm_cfg: dict, step1_last: dict | None, pmu_bound: dict | None) -> dict:
+    """Iteration 0: step 1 from the config; step 2 on the (p_T, p_Q) space of step 1's last iteration (its
+    decision.json) and [bound/100, bound]."""
     if variant == STEP1_VARIANT:
         return {f: tuple(rsm_cfg["step1"][f]) for f in ("p_T", "p_Q")}
-    if step1_final is None or pmu_bound is None:
-        raise ValueError(f"{variant}: step 2 needs step 1's final space and the p_Mu bound")
+    if step1_last is None or pmu_bound is None:
+        raise ValueError(f"{variant}: step 2 needs step 1's last decision and the p_Mu bound")
     bound = pmu_bound["p_Mu_upper"]
-    return {"p_T": tuple(step1_final["final_space"]["p_T"]), "p_Q": tuple(step1_final["final_space"]["p_Q"]),
+    return {"p_T": tuple(step1_last["space"]["p_T"]), "p_Q": tuple(step1_last["space"]["p_Q"]),
             "p_Mu": (bound / 100.0, bound)}
 
 
@@ -246,6 +247,41 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
                                                                       "similar"]))
     Path(out_json).write_text(json.dumps(_jsonable(final), indent=1) + "\n")
     return final
+
+
+def final_beside_thesis(variant: str, fit_dir: str, design_out: str, coefficients_out: str, r2_out: str) -> None:
+    """Our final iteration beside the study's: run by run (same coded point, Tables 4.1/4.7-4.9), coefficient by
+    coefficient (Eq. 4.18-4.19 / Table 4.11) and R² (Tables 4.3 / 4.10). Empty tables when the search ended
+    without a fit (a failed solve: see decision.json)."""
+    fit = Path(fit_dir)
+    responses = list(responses_of(variant))
+    factors = [doe.coded_name(f) for f in factors_of(variant)]
+    if not (fit / "design_responses.csv").exists():
+        for path, cols in ((design_out, ["run"]), (coefficients_out, ["response", "term"]), (r2_out, ["response"])):
+            write_table_csv(path, pd.DataFrame(columns=cols))
+        return
+    ours = pd.read_csv(fit / "design_responses.csv")
+    study = thesis.final_design(variant)
+    # matched by coded point (the k-th replicate of a point with the k-th), not by run number: the study's
+    # Table 4.1 prints runs 5-8 in another order than its regression used
+    keys = [*factors, "replicate"]
+    ours["replicate"] = ours.groupby(factors).cumcount()
+    study["replicate"] = study.groupby(factors).cumcount()
+    study = study[[*keys, "run", *factors_of(variant), *responses]].rename(
+        columns={c: f"thesis_{c}" for c in ["run", *factors_of(variant), *responses]})
+    merged = ours[["run", "type", *keys, *factors_of(variant), *responses]].merge(study, on=keys, how="outer")
+    write_table_csv(design_out, merged.drop(columns="replicate").sort_values("run"))
+    coefficients = pd.read_csv(fit / "coefficients.csv").merge(
+        thesis.coefficients(variant).rename(columns={"estimate": "thesis_estimate"}), on=["response", "term"],
+        how="outer")
+    write_table_csv(coefficients_out, coefficients)
+    summary = json.loads((fit / "fit.json").read_text())
+    r2 = pd.DataFrame([{"response": r, "r2_pct": 100 * v["r2"], "r2_adj_pct": 100 * v["r2_adj"]}
+                       for r, v in summary.items()])
+    r2 = r2.merge(thesis.r_squared(variant).add_prefix("thesis_"), left_on="response", right_on="thesis_response",
+                  how="outer")
+    r2["response"] = r2["response"].fillna(r2["thesis_response"])
+    write_table_csv(r2_out, r2.drop(columns="thesis_response"))
 
 
 # --- the p_Mu bound (Table 4.6) ----------------------------------------------------------------------------
