@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from exomuscle import doe
+from exomuscle import doe, thesis
 from exomuscle.stages import rsm as stage
 
 # low 0: the desirability rises up to the responses' true minimum (with the observed minimum as low, every
@@ -200,3 +200,29 @@ def test_final_iteration_beside_the_study(tmp_path):
     assert coefficients.set_index(["response", "term"]).loc[("iter", "x_pT"), "thesis_estimate"] == "-1.1e2"
     r2 = pd.read_csv(out["r2"]).set_index("response")
     assert r2.loc["iter", "thesis_r2_pct"] == 98.1 and r2.loc["rmse_traj_mm", "r2_pct"] == pytest.approx(100.0)
+
+
+def test_one_iteration_on_the_studys_final_forster_design_lands_on_its_optimum(tmp_path):
+    """The stage fed the study's own responses (Table 4.8) decides what the study decided: the optimum inside
+    the space, search converged, coded (0.56, -0.02, 0.06) with D = 0.96 (section 4.2.2.2), p_T = 7.8e3 as
+    Table 4.13. (Table 4.13's p_Q and p_Mu for Forster do not decode from those coded values: tests/test_doe.py.)"""
+    space = {"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4), "p_Mu": (1e-5, 1e-3)}
+    paths = {k: str(tmp_path / f"{k}.{ext}") for k, ext in (("full", "csv"), ("ocp", "csv"), ("space", "json"))}
+    table = stage.write_design(space, "fcd", 5, "amm-fo", paths["full"], paths["ocp"], paths["space"], {})
+    study = thesis.final_design("amm-fo").set_index("run")
+    to_solve = pd.read_csv(paths["ocp"])
+    coded = table.set_index("point_id").loc[to_solve["point_id"], ["x_pT", "x_pQ", "x_pMu"]].to_numpy()
+    np.testing.assert_array_equal(coded, study.loc[to_solve["point_id"], ["x_pT", "x_pQ", "x_pMu"]].to_numpy())
+    responses = to_solve.assign(status="Solve_Succeeded", success=True, wall_s=1.0, T=1.0, Q=1.0, Mu=1.0,
+                                objective=1.0,
+                                **{r: study.loc[to_solve["point_id"], r].to_numpy() for r in stage.MUSCLE_RESPONSES})
+    responses.to_csv(tmp_path / "responses.csv", index=False)
+    observed = {**CFG, "desirability": {**CFG["desirability"], "responses": {
+        r: {"low": None, "high": None, "shape": 1.0, "weight": 1.0} for r in stage.MUSCLE_RESPONSES}}}
+    d = stage.fit_iteration(paths["full"], str(tmp_path / "responses.csv"), paths["space"], "amm-fo", 0, observed,
+                            str(tmp_path / "fit"), str(tmp_path / "decision.json"))
+    assert d["converged"] and all("kept" in why for why in d["reasons"].values())
+    assert d["optimum"]["desirability"] == pytest.approx(0.96, abs=0.01)
+    assert [d["optimum"]["coded"][f] for f in ("x_pT", "x_pQ", "x_pMu")] == pytest.approx([0.56, -0.02, 0.06],
+                                                                                         abs=0.015)
+    assert float(f"{d['optimum']['actual']['p_T']:.2g}") == 7.8e3
