@@ -226,3 +226,16 @@ def test_one_iteration_on_the_studys_final_forster_design_lands_on_its_optimum(t
     assert [d["optimum"]["coded"][f] for f in ("x_pT", "x_pQ", "x_pMu")] == pytest.approx([0.56, -0.02, 0.06],
                                                                                          abs=0.015)
     assert float(f"{d['optimum']['actual']['p_T']:.2g}") == 7.8e3
+
+
+def test_a_failed_verification_is_recorded_not_compared(tmp_path):
+    _, paths = designed(tmp_path)
+    fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
+                          "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
+    stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "verify.csv"))
+    pd.read_csv(tmp_path / "verify.csv").assign(status="Restoration_Failed", success=False, wall_s=9.0,
+                                                 rmse_traj_mm=5.0, iter=3000).to_csv(tmp_path / "v.csv", index=False)
+    final = stage.summarise([str(tmp_path / "decision.json")], str(tmp_path / "v.csv"), "aom",
+                            str(tmp_path / "final.json"), str(tmp_path / "history.csv"), str(tmp_path / "ver.csv"))
+    assert final["verification"] == {"status": "Restoration_Failed", "success": False, "wall_s": 9.0}
+    assert final["rsd_pct"] == {} and pd.read_csv(tmp_path / "ver.csv").empty

@@ -6,13 +6,11 @@ FileNotFoundError / ValueError naming the file and the column, which the main CL
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from exomuscle.io import write_table_csv
 from exomuscle import rsm
 
 
@@ -66,12 +64,5 @@ def run_rsm_fit(args: argparse.Namespace) -> int:
         fits = rsm.fit_responses(table, factors, responses)
     except ValueError as err:
         raise ValueError(f"{path}: {err}") from err
-    out.mkdir(parents=True, exist_ok=True)
-    coefficients = pd.concat([f.coefficients() for f in fits.values()], ignore_index=True)
-    write_table_csv(out / "coefficients.csv", coefficients[["response", "term", "estimate", "std_err", "p_value"]])
-    write_table_csv(out / "anova.csv", pd.concat([rsm.anova(f) for f in fits.values()], ignore_index=True))
-    write_table_csv(out / "residuals.csv", pd.concat([rsm.residual_diagnostics(f) for f in fits.values()],
-                                                      ignore_index=True))
-    (out / "fit.json").write_text(json.dumps(rsm.fit_summary(fits), indent=1) + "\n")
-    rsm.plot_residuals(fits.values(), out / "residuals.png")
+    rsm.write_fit(fits, out)
     return 0

@@ -20,8 +20,10 @@ Conventions checked against the study's tables (tests/test_rsm.py):
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -31,6 +33,7 @@ import statsmodels.formula.api as smf
 from scipy import optimize, stats
 
 from exomuscle.doe import code_to_actual, coded_name
+from exomuscle.io import write_table_csv
 
 Term = tuple[int, ...]  # () intercept, (i,) linear, (i, i) quadratic, (i, j) interaction (i < j)
 
@@ -479,3 +482,16 @@ def fit_summary(fits) -> dict[str, dict]:
                                              "p_value": None if math.isnan(lof["p_value"]) else float(lof["p_value"]),
                                              "note": lof["note"]}}
     return out
+
+
+def write_fit(fits: dict, out) -> None:
+    """coefficients.csv, anova.csv, residuals.csv, fit.json and residuals.png of a set of fits."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    coefficients = pd.concat([f.coefficients() for f in fits.values()], ignore_index=True)
+    write_table_csv(out / "coefficients.csv", coefficients[["response", "term", "estimate", "std_err", "p_value"]])
+    write_table_csv(out / "anova.csv", pd.concat([anova(f) for f in fits.values()], ignore_index=True))
+    write_table_csv(out / "residuals.csv", pd.concat([residual_diagnostics(f) for f in fits.values()],
+                                                      ignore_index=True))
+    (out / "fit.json").write_text(json.dumps(fit_summary(fits), indent=1) + "\n")
+    plot_residuals(fits.values(), out / "residuals.png")

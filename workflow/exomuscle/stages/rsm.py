@@ -108,18 +108,6 @@ def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dic
     return specs, skipped
 
 
-def write_fit(fits: dict, out: Path) -> None:
-    """coefficients.csv, anova.csv, residuals.csv, fit.json and residuals.png of a set of fits."""
-    out.mkdir(parents=True, exist_ok=True)
-    coefficients = pd.concat([f.coefficients() for f in fits.values()], ignore_index=True)
-    write_table_csv(out / "coefficients.csv", coefficients[["response", "term", "estimate", "std_err", "p_value"]])
-    write_table_csv(out / "anova.csv", pd.concat([rsm.anova(f) for f in fits.values()], ignore_index=True))
-    write_table_csv(out / "residuals.csv", pd.concat([rsm.residual_diagnostics(f) for f in fits.values()],
-                                                      ignore_index=True))
-    (out / "fit.json").write_text(json.dumps(rsm.fit_summary(fits), indent=1) + "\n")
-    rsm.plot_residuals(fits.values(), out / "residuals.png")
-
-
 def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant: str, iteration: int,
                   rsm_cfg: dict, fit_dir: str, decision_json: str) -> dict:
     """Fit, optimise the desirability, apply the update rule; decision.json says what happens next.
@@ -147,7 +135,7 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     if not specs:
         raise ValueError(f"{variant} iteration {iteration}: no response varies over the design")
     fits = rsm.fit_responses(table, coded, list(specs))
-    write_fit(fits, out)
+    rsm.write_fit(fits, out)
     used = fits
     coding = space_info["coding"]
     optimum = rsm.optimize_desirability(used, specs, space, coding=coding)
@@ -236,7 +224,9 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
         final["verification"] = {"status": solved["status"], "success": bool(solved["success"]),
                                  "wall_s": float(solved["wall_s"])}
         final["n_solves"] += 1
-        for r, predicted in last["optimum"]["predicted"].items():
+        if not bool(solved["success"]):  # its responses are no verification: recorded, not compared
+            log.error("%s: the verification solve failed (%s)", variant, solved["status"])
+        for r, predicted in (last["optimum"]["predicted"].items() if bool(solved["success"]) else ()):
             value = float(solved[r])
             # |RSD|: a quadratic model can predict below zero, which makes Eq. 4.15 negative
             spread = abs(rsm.rsd(predicted, value))
@@ -327,7 +317,7 @@ def compare_designs(bbd_design_csv: str, bbd_responses_csv: str, final_json: str
     coded = [doe.coded_name(f) for f in space]
     specs, _ = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
     fits = rsm.fit_responses(table, coded, list(specs))
-    write_fit(fits, out)
+    rsm.write_fit(fits, out)
     optimum = rsm.optimize_desirability(fits, specs, space, coding=rsm_cfg["coding"])
     rows = [{"design": "fcd", "runs": doe.face_centred_ccd(len(space), rsm_cfg["n_center"]).shape[0],
              "solves": solved_points("fcd", len(space)), "desirability": final["optimum"]["desirability"],
