@@ -36,7 +36,8 @@ checkpoint rsm_fit:
         responses=f"{OCP_DIR}/{RSM_TASK}/{{variant}}/rsm-it{{i}}/responses.csv",
     output:
         decision=f"{RSM}/{{variant}}/it{{i}}/decision.json",
-        fit=directory(f"{RSM}/{{variant}}/it{{i}}/fit"),
+        fit=report(directory(f"{RSM}/{{variant}}/it{{i}}/fit"), patterns=["{name}.png"],
+                   caption="../report/rsm_fit.rst", category="Weight calibration", subcategory="{variant} it{i}"),
     params:
         rsm=lambda w: rsm_params(w.variant),
     wildcard_constraints:
