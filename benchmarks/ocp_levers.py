@@ -44,13 +44,16 @@ from exomuscle.stages.ocp import solver_settings  # noqa: E402
 
 TASK = "efe"
 # IPOPT's and MUMPS' own defaults (with the config's mumps_scaling 0 and pivot order 0): the previous setup.
-PREVIOUS = {"mu_strategy": "monotone", "mumps_permuting_scaling": 7, "mumps_pivtol": 1e-6, "mumps_mem_percent": 1000}
+PREVIOUS = {"mu_strategy": "monotone", "mumps_permuting_scaling": 7, "mumps_pivtol": 1e-6, "mumps_mem_percent": 1000,
+            "obj_scaling_factor": 1.0}
 REFERENCE = {**PREVIOUS, "tol": 1e-9}
 OPTION_SETS = {
     "previous (monotone, MUMPS defaults)": PREVIOUS,
     "+ mu_strategy adaptive": {**PREVIOUS, "mu_strategy": "adaptive"},
     "+ mumps_permuting_scaling 0": {**PREVIOUS, "mu_strategy": "adaptive", "mumps_permuting_scaling": 0},
-    "+ mumps_pivtol 1e-8, mem 100 % (defaults)": {},
+    "+ mumps_pivtol 1e-8, mem 100 %": {**PREVIOUS, "mu_strategy": "adaptive", "mumps_permuting_scaling": 0,
+                                       "mumps_pivtol": 1e-8, "mumps_mem_percent": 100},
+    "+ objective x1e3 (our defaults)": {},
     "defaults, monotone": {"mu_strategy": "monotone"},
     "defaults + min_refinement_steps 0": {"min_refinement_steps": 0},
     "defaults + nlp_scaling_method none": {"nlp_scaling_method": "none"},
@@ -232,9 +235,10 @@ def intervals(study: Study, args) -> None:
                f"max|dF| {pct}", f"rms|dF| {u}", "worst", "status"], rows)
 
 
-WEN_BARRIERS = {"our defaults (monotone, mu_init 0.1)": {}, "tol 1e-9": {"tol": 1e-9},
-                "mu_strategy adaptive": {"mu_strategy": "adaptive"}, "mu_init 1e-3": {"mu_init": 1e-3},
-                "mu_linear_decrease_factor 0.1": {"mu_linear_decrease_factor": 0.1}}
+WEN_BARRIERS = {"our defaults (monotone, objective x1e3)": {}, "objective unscaled": {"obj_scaling_factor": 1.0},
+                "objective unscaled, tol 1e-9": {"obj_scaling_factor": 1.0, "tol": 1e-9},
+                "objective x1e4": {"obj_scaling_factor": 1e4}, "mu_strategy adaptive": {"mu_strategy": "adaptive"},
+                "mu_init 1e-3": {"mu_init": 1e-3}}
 
 
 def wen(study: Study, args) -> None:

@@ -112,21 +112,20 @@ class OCPSettings:
             raise ValueError(f"derivatives {self.derivatives!r} is not one of {DERIVATIVES}")
 
 
-# Measured on E.FE, N=50, controls per interval, against tol=1e-9 solutions (benchmarks/ocp_levers.py, sections
-# options and design):
-# the adaptive barrier update takes 15 iterations instead of 30 (Cr) and 16 instead of 33 (Fo) and lands closer to
-# the tight solution (max |dF| 0.3 N and 1.9 N, against 2.4 N and 30 N for the monotone update at the same tol;
-# over the study's final designs, Tables 4.7-4.8, at most 6 N and 10 N against up to 25 N and 307 N). Without
-# the matching-based permutation MUMPS factorises the KKT matrix with 40 % fewer operations (7.9e7 against 1.3e8);
-# a smaller pivot tolerance and memory reserve shave a little more.
+# Measured on E.FE, N=50, study weights, against tol=1e-9 solutions (benchmarks/ocp_levers.py --sections options
+# design): the adaptive barrier update takes 17 iterations instead of 18 (Cr) and 13 instead of 15 (Fo) and lands
+# closer to the tight solution (max |dF| 2.7 N and 28 N, against 14 N and 72 N for the monotone update). Without
+# the matching-based permutation MUMPS factorises faster (Cr 1.15 -> 0.87 s per solve). The objective is ~0.01:
+# scaled by 1e3, tol 1e-6 lands on the tight optimum (max |dF| 0.05 N Cr, 0.29 N Fo; objectives 0.0101348 and
+# 0.0158123, those of tol 1e-9) in 15 iterations, 0.6-0.7 s; and Wen, which unscaled stops in a flat region at
+# 0.0222, goes on to 0.0128 (section wen).
 DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver": "mumps",
                  "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
-                 "mumps_mem_percent": 100, "mu_strategy": "adaptive", "sb": "yes"}
-# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces) and IPOPT's end point depends on
-# the barrier path: on E.FE at the study's weights (controls at the collocation points) the monotone update
-# stops at objective 0.0212 in 76 iterations, tol 1e-9 at 0.0183, the adaptive update at 0.0145 (315
-# iterations), mu_init 1e-3 at 0.0132 (90), forces up to 515 N apart (benchmarks/ocp_levers.py --sections wen).
-# None is known to be the global minimum; the monotone update is kept as the fastest.
+                 "mumps_mem_percent": 100, "mu_strategy": "adaptive", "obj_scaling_factor": 1e3, "sb": "yes"}
+# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces) and needs ~300 iterations: on
+# E.FE at the study's weights the monotone update reaches 0.012846 in 286 iterations (19 s); the adaptive one
+# 0.012792 in 1276, tol 1e-9 0.0127, objective x1e4 0.012805 in 350, forces within 23-123 N of each other
+# (benchmarks/ocp_levers.py --sections wen). Unscaled, IPOPT stopped at 0.0222 in 53 iterations, 520 N away.
 COST_IPOPT = {"wen": {"mu_strategy": "monotone"}}
 # A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
 WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
