@@ -568,7 +568,7 @@ properties:
             type: boolean
             default: true
           pmu_search:
-            description: Powers of ten tried, in order, for the upper bound of p_Mu's initial space (Table 4.6) - the first 10^e with p_Mu*Mu >= the lowest p_Q*Q of step 1's final design.
+            description: Powers of ten tried, in order, for the upper bound of p_Mu's initial space (Table 4.6) - the first 10^e with |p_Mu*Mu| >= the lowest p_Q*Q of step 1's final design (a magnitude - Wen's cost can be negative).
             type: object
             additionalProperties: false
             default: {}

@@ -144,17 +144,17 @@ def test_summary_and_verification_rsd(tmp_path):
 
 
 class StandInOCP:
-    """Mu = 1 whatever p_Mu: p_Mu·Mu = p_Mu."""
+    """Mu = `mu` whatever p_Mu: p_Mu·Mu = mu·p_Mu."""
 
-    def __init__(self):
-        self.calls = []
+    def __init__(self, mu=1.0):
+        self.calls, self.mu = [], mu
 
     def solve(self, p_T, p_Q, p_Mu):
         self.calls.append(p_Mu)
         return SimpleNamespace(w=np.zeros(1), success=True, status="Solve_Succeeded", iterations=3, wall_s=0.1)
 
     def terms_fn(self, w):
-        return np.array([0.0, 0.0, 1.0])
+        return np.array([0.0, 0.0, self.mu])
 
 
 def test_pmu_bound_is_the_first_power_of_ten_reaching_the_torque_term(tmp_path):
@@ -162,6 +162,10 @@ def test_pmu_bound_is_the_first_power_of_ten_reaching_the_torque_term(tmp_path):
     out = stage.search_pmu_bound(ocp, 6.3e3, 1.6e-5, 2.8e-4, -9, 2, str(tmp_path / "b.csv"), str(tmp_path / "b.json"))
     assert out["p_Mu_upper"] == pytest.approx(1e-3) and out["initial_space"] == pytest.approx([1e-5, 1e-3])
     assert ocp.calls == pytest.approx([10.0 ** e for e in range(-9, -2)])
+    # Wen's cost can be negative: the rule compares magnitudes
+    negative = stage.search_pmu_bound(StandInOCP(-1.0), 1, 1, 2.8e-4, -9, 2, str(tmp_path / "n.csv"),
+                                      str(tmp_path / "n.json"))
+    assert negative["p_Mu_upper"] == pytest.approx(1e-3)
     with pytest.raises(ValueError, match="widen rsm.step2.pmu_search"):
         stage.search_pmu_bound(StandInOCP(), 1, 1, 2.8e-4, -9, -5, str(tmp_path / "c.csv"), str(tmp_path / "c.json"))
 

@@ -277,15 +277,17 @@ def final_beside_thesis(variant: str, fit_dir: str, design_out: str, coefficient
 # --- the p_Mu bound (Table 4.6) ----------------------------------------------------------------------------
 def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_exponent: int, last_exponent: int,
                      out_csv: str, out_json: str) -> dict:
-    """p_Mu = 10^e, e = first, first + 1, ...: the first e whose p_Mu·Mu reaches the lowest p_Q·Q of step 1's
-    final design is the upper bound of p_Mu's initial space (the study's rule; p_T and p_Q at step 1's optimum).
+    """p_Mu = 10^e, e = first, first + 1, ...: the first e whose p_Mu·Mu reaches in magnitude the lowest p_Q·Q of
+    step 1's final design is the upper bound of p_Mu's initial space (the study's rule, which speaks of the
+    magnitude: Wen's cost is negative when the muscles work below their co-contraction force; p_T and p_Q at
+    step 1's optimum).
     A failed solve is recorded and the search goes on; no bound found is an error naming the range tried."""
     rows, bound = [], None
     for e in range(first_exponent, last_exponent + 1):
         p_mu = 10.0 ** e
         sol = ocp.solve(p_T, p_Q, p_mu)
         mu = float(np.asarray(ocp.terms_fn(sol.w)).ravel()[2])
-        reached = bool(sol.success and p_mu * mu >= threshold)
+        reached = bool(sol.success and abs(p_mu * mu) >= threshold)
         rows.append({"p_Mu": p_mu, "Mu": mu, "p_Mu_Mu": p_mu * mu, "threshold_pQ_Q": threshold,
                      "status": sol.status, "success": sol.success, "iter": sol.iterations,
                      "wall_s": sol.wall_s, "reached": reached})
@@ -295,7 +297,7 @@ def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_expone
             break
     write_table_csv(out_csv, pd.DataFrame(rows))
     if bound is None:
-        raise ValueError(f"no p_Mu in 1e{first_exponent}..1e{last_exponent} reaches p_Mu·Mu >= {threshold:.3g}: "
+        raise ValueError(f"no p_Mu in 1e{first_exponent}..1e{last_exponent} reaches |p_Mu·Mu| >= {threshold:.3g}: "
                          "widen rsm.step2.pmu_search")
     result = {"p_T": p_T, "p_Q": p_Q, "threshold_pQ_Q": threshold, "p_Mu_upper": bound,
               "initial_space": [bound / 100.0, bound], "n_solves": len(rows)}
