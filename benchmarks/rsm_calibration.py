@@ -3,8 +3,8 @@
 Reruns the calibration of the default study from scratch with Snakemake (`snakemake rsm --forcerun rsm_design
 rsm_pmu_bound`: every design, solve, fit and verification of both steps; the kinematics are reused), then prints
 one row per model and cost: iterations of the design-space search, solves (designs, the p_Mu bound search, the
-verification, the Box-Behnken comparison), the summed wall time of those solves, and the total wall time of the
-whole run. It needs the kinematics of the default study: run `make reproduce` first.
+verification, the Box-Behnken comparison), the summed wall time of those solves, the total wall time of the
+whole run, and the median overhead of a solve job beyond its solves (what `ocp.points_per_job` amortises). It needs the kinematics of the default study: run `make reproduce` first.
 
     .venv/bin/python benchmarks/rsm_calibration.py [--cores 2] [--configfile EXTRA.yaml ...]
 """
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import subprocess
 import sys
 import time
@@ -62,6 +63,20 @@ def main() -> None:
         print(f"{model:>5} {cost or '-':>4} {final['iterations']:>10} {str(final['converged']):>9} {solves:>6} "
               f"{solve_s:>8.1f}")
     print(f"total: {total_solves} solves, {wall:.0f} s wall time ({wall / 60:.1f} min) for the whole calibration")
+    print(f"per-job overhead of the solve jobs (job time minus its solves; interpreter, imports, build, writing): "
+          f"median {statistics.median(job_overheads(config)):.1f} s")
+
+
+def job_overheads(config: dict) -> list[float]:
+    """Each calibration solve job's wall time (its Snakemake benchmark file) minus the wall time of its solves."""
+    out = []
+    ocp_dir = REPO_ROOT / "results" / "ocp" / config["study"] / config["rsm"]["task"]
+    for tsv in (REPO_ROOT / "benchmarks" / "out" / config["study"] / "ocp").glob(f"{config['rsm']['task']}_*_rsm-*_batch_*.tsv"):
+        variant, design, _, batch = tsv.stem.split("_", 1)[1].split("_")
+        responses = ocp_dir / variant / design / f"batch_{batch}" / "responses.csv"
+        if responses.exists():
+            out.append(float(pd.read_csv(tsv, sep="\t")["s"].iloc[0]) - float(pd.read_csv(responses)["wall_s"].sum()))
+    return out
 
 
 if __name__ == "__main__":

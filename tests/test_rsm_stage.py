@@ -243,3 +243,21 @@ def test_a_failed_verification_is_recorded_not_compared(tmp_path):
                             str(tmp_path / "final.json"), str(tmp_path / "history.csv"), str(tmp_path / "ver.csv"))
     assert final["verification"] == {"status": "Restoration_Failed", "success": False, "wall_s": 9.0}
     assert final["rsd_pct"] == {} and pd.read_csv(tmp_path / "ver.csv").empty
+
+
+def test_box_behnken_with_a_failed_solve_is_reported_not_fitted(tmp_path):
+    space = {"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4), "p_Mu": (1e-9, 1e-7)}
+    paths = {k: str(tmp_path / f"{k}.{ext}") for k, ext in (("full", "csv"), ("ocp", "csv"), ("space", "json"))}
+    stage.write_design(space, "bbd", 5, "amm-cr", paths["full"], paths["ocp"], paths["space"], {})
+    table = solved(paths["ocp"], {r: (lambda x: 1 + x[:, 0] ** 2) for r in stage.MUSCLE_RESPONSES}, fail=(4,))
+    table.to_csv(tmp_path / "responses.csv", index=False)
+    final = {"final_space": {k: list(v) for k, v in space.items()}, "reason": "converged",
+             "optimum": {"desirability": 0.9, "actual": {"p_T": 5e3, "p_Q": 5e-5, "p_Mu": 5e-8},
+                         "coded": {"x_pT": 0.0, "x_pQ": 0.0, "x_pMu": 0.0}, "predicted": {"iter": 20.0}}}
+    (tmp_path / "final.json").write_text(json.dumps(final))
+    df = stage.compare_designs(paths["full"], str(tmp_path / "responses.csv"), str(tmp_path / "final.json"), "amm-cr",
+                               CFG, str(tmp_path / "fit"), str(tmp_path / "comparison.csv"))
+    bbd = df.set_index("design").loc["bbd"]
+    assert "point 4 (Maximum_Iterations_Exceeded)" in bbd["note"] and pd.isna(bbd["desirability"])
+    assert df.set_index("design").loc["fcd", "desirability"] == 0.9
+    assert not (tmp_path / "fit" / "coefficients.csv").exists()

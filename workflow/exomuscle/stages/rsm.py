@@ -108,6 +108,27 @@ def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dic
     return specs, skipped
 
 
+def solved_design(design_csv: str, responses_csv: str, out: Path) -> tuple[pd.DataFrame, str | None]:
+    """The design with its responses (written to out/design_responses.csv) and, if any of its solves failed,
+    why: those points cannot enter a regression."""
+    out.mkdir(parents=True, exist_ok=True)
+    table = with_responses(pd.read_csv(design_csv), pd.read_csv(responses_csv))
+    write_table_csv(out / "design_responses.csv", table)
+    failed = table[~table["success"].astype(bool) & table["replicate_of"].isna()]
+    why = "solves failed: " + ", ".join(f"point {p} ({s})" for p, s in zip(failed["point_id"], failed["status"]))
+    return table, why if len(failed) else None
+
+
+def fit_design(table: pd.DataFrame, space: dict, variant: str, rsm_cfg: dict, out: Path):
+    """Quadratic fits of the responses that vary (written to out) and their desirability specifications."""
+    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
+    if not specs:
+        raise ValueError(f"{variant}: no response varies over the design")
+    fits = rsm.fit_responses(table, [doe.coded_name(f) for f in space], list(specs))
+    rsm.write_fit(fits, out)
+    return fits, specs, skipped
+
+
 def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant: str, iteration: int,
                   rsm_cfg: dict, fit_dir: str, decision_json: str) -> dict:
     """Fit, optimise the desirability, apply the update rule; decision.json says what happens next.
@@ -115,33 +136,22 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     A failed solve stops the search (its point cannot enter a regression): the decision records the failed
     points and their status, `final` is true and `converged` false."""
     out = Path(fit_dir)
-    out.mkdir(parents=True, exist_ok=True)
     space_info = json.loads(Path(space_json).read_text())
     space = {f: tuple(b) for f, b in space_info["space"].items()}
-    table = with_responses(pd.read_csv(design_csv), pd.read_csv(responses_csv))
-    write_table_csv(out / "design_responses.csv", table)
+    table, failed = solved_design(design_csv, responses_csv, out)
     decision = {"variant": variant, "iteration": iteration, "kind": space_info["kind"], "space": space,
                 "n_runs": len(table), "n_solved": int(table["replicate_of"].isna().sum()),
                 "solve_wall_s": float(table.loc[table["replicate_of"].isna(), "wall_s"].sum())}
-    failed = table[~table["success"].astype(bool) & table["replicate_of"].isna()]
-    if len(failed):
-        decision.update(final=True, converged=False, next_space=None,
-                        reason="solves failed: " + ", ".join(f"point {p} ({s})" for p, s in
-                                                            zip(failed["point_id"], failed["status"])))
-        log.error("%s iteration %d: %s", variant, iteration, decision["reason"])
+    if failed:
+        decision.update(final=True, converged=False, next_space=None, reason=failed)
+        log.error("%s iteration %d: %s", variant, iteration, failed)
         return _write_decision(decision_json, decision)
-    coded = [doe.coded_name(f) for f in space]
-    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
-    if not specs:
-        raise ValueError(f"{variant} iteration {iteration}: no response varies over the design")
-    fits = rsm.fit_responses(table, coded, list(specs))
-    rsm.write_fit(fits, out)
-    used = fits
+    fits, specs, skipped = fit_design(table, space, variant, rsm_cfg, out)
     coding = space_info["coding"]
-    optimum = rsm.optimize_desirability(used, specs, space, coding=coding)
+    optimum = rsm.optimize_desirability(fits, specs, space, coding=coding)
     write_table_csv(out / "optimum.csv", optimum.to_frame())
-    rsm.plot_profiles(used, optimum, out / "profiles.png")
-    _, both = rsm.full_vs_reduced(used, specs, space, coding=coding)
+    rsm.plot_profiles(fits, optimum, out / "profiles.png")
+    _, both = rsm.full_vs_reduced(fits, specs, space, coding=coding)
     write_table_csv(out / "full_vs_reduced.csv", both)
     new_space, reasons = rsm.update_space(space, optimum, rsm_cfg["desirability"]["threshold"],
                                           scope=rsm_cfg["desirability"]["scope"])
@@ -309,30 +319,33 @@ def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_expone
 def compare_designs(bbd_design_csv: str, bbd_responses_csv: str, final_json: str, variant: str, rsm_cfg: dict,
                     fit_dir: str, comparison_csv: str) -> pd.DataFrame:
     """Fit the Box-Behnken design on the FCD's final space; its optimum beside the FCD's (same desirability
-    settings), and what it cost in solves."""
+    settings), and what it cost in solves. A row without an optimum says why (a failed solve, or a search that
+    ended without one)."""
     out = Path(fit_dir)
-    out.mkdir(parents=True, exist_ok=True)
     final = json.loads(Path(final_json).read_text())
     space = {f: tuple(b) for f, b in final["final_space"].items()}
-    table = with_responses(pd.read_csv(bbd_design_csv), pd.read_csv(bbd_responses_csv))
-    write_table_csv(out / "design_responses.csv", table)
-    coded = [doe.coded_name(f) for f in space]
-    specs, _ = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
-    fits = rsm.fit_responses(table, coded, list(specs))
-    rsm.write_fit(fits, out)
-    optimum = rsm.optimize_desirability(fits, specs, space, coding=rsm_cfg["coding"])
+    table, failed = solved_design(bbd_design_csv, bbd_responses_csv, out)
+    fcd = final.get("optimum")
     rows = [{"design": "fcd", "runs": doe.face_centred_ccd(len(space), rsm_cfg["n_center"]).shape[0],
-             "solves": solved_points("fcd", len(space)), "desirability": final["optimum"]["desirability"],
-             **{f"{f}": v for f, v in final["optimum"]["actual"].items()},
-             **{f"{f}_coded": v for f, v in final["optimum"]["coded"].items()},
-             **{f"{r}_predicted": v for r, v in final["optimum"]["predicted"].items()}},
+             "solves": solved_points("fcd", len(space)), "note": "" if fcd else final["reason"],
+             **(_optimum_columns(fcd["desirability"], fcd["actual"], fcd["coded"], fcd["predicted"]) if fcd else {})},
             {"design": "bbd", "runs": len(table), "solves": int(table["replicate_of"].isna().sum()),
-             "desirability": optimum.desirability, **optimum.actual,
-             **{f"{f}_coded": v for f, v in optimum.coded.items()},
-             **{f"{r}_predicted": v["predicted"] for r, v in optimum.responses.items()}}]
+             "note": failed or ""}]
+    if failed:
+        log.error("%s Box-Behnken: %s", variant, failed)
+    else:
+        fits, specs, _ = fit_design(table, space, variant, rsm_cfg, out)
+        o = rsm.optimize_desirability(fits, specs, space, coding=rsm_cfg["coding"])
+        rows[1].update(_optimum_columns(o.desirability, o.actual, o.coded,
+                                        {r: v["predicted"] for r, v in o.responses.items()}))
     df = pd.DataFrame(rows)
     write_table_csv(comparison_csv, df)
     return df
+
+
+def _optimum_columns(desirability: float, actual: dict, coded: dict, predicted: dict) -> dict:
+    return {"desirability": desirability, **actual, **{f"{f}_coded": v for f, v in coded.items()},
+            **{f"{r}_predicted": v for r, v in predicted.items()}}
 
 
 # --- the calibrated weights beside the study's -------------------------------------------------------------
