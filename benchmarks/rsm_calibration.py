@@ -4,7 +4,8 @@ Reruns the calibration of the default study from scratch with Snakemake (`snakem
 rsm_pmu_bound`: every design, solve, fit and verification of both steps; the kinematics are reused), then prints
 one row per model and cost: iterations of the design-space search, solves (designs, the p_Mu bound search, the
 verification, the Box-Behnken comparison), the summed wall time of those solves, the total wall time of the
-whole run, and the median overhead of a solve job beyond its solves (what `ocp.points_per_job` amortises). It needs the kinematics of the default study: run `make reproduce` first.
+whole run, and the median overhead of a solve job beyond its solves (what `ocp.points_per_job` amortises).
+It needs the kinematics of the default study: run `make reproduce` first.
 
     .venv/bin/python benchmarks/rsm_calibration.py [--cores 2] [--configfile EXTRA.yaml ...]
 """
