@@ -8,7 +8,8 @@ first). Linear algebra runs on one thread (OMP_NUM_THREADS=1, set before anythin
 - options: IPOPT option sets against a tight reference (tol 1e-9): iterations, solve s, and how far the
   solution moves, max |dF| (N) and max |dq| (rad). The force sharing is flat: newtons can be tolerance noise.
 - warm: a primal-dual (or primal) warm start from a neighbouring design point (one weight x1.5 or /1.5).
-- wen: Wen's problem under several barrier settings: objectives and forces of the local minima IPOPT finds.
+- wen: Wen's problem under both Newton models of its muscle term and several barrier settings: objectives and
+  forces of the local minima IPOPT finds; then both Newton models over the study's Wen design.
 - design: our IPOPT defaults against the previous options over the study's final design (Tables 4.7-4.9).
 - intervals: solutions on N = 25 ... 200 intervals, controls at the collocation points or constant per interval;
   the forces (sampled on a common fine time grid as each NLP defines them) against the finest grid with
@@ -235,25 +236,49 @@ def intervals(study: Study, args) -> None:
                f"max|dF| {pct}", f"rms|dF| {u}", "worst", "status"], rows)
 
 
-WEN_BARRIERS = {"our defaults (monotone, objective x1e3)": {}, "objective unscaled": {"obj_scaling_factor": 1.0},
-                "objective unscaled, tol 1e-9": {"obj_scaling_factor": 1.0, "tol": 1e-9},
-                "objective x1e4": {"obj_scaling_factor": 1e4}, "mu_strategy adaptive": {"mu_strategy": "adaptive"},
-                "mu_init 1e-3": {"mu_init": 1e-3}}
+# (label, Newton model of Wen's term, IPOPT options on our defaults)
+WEN_SETTINGS = [("our defaults (convex Hessian, monotone, objective x1e3)", "convex", {}),
+                ("convex Hessian, mu_strategy adaptive", "convex", {"mu_strategy": "adaptive"}),
+                ("convex Hessian, tol 1e-9", "convex", {"tol": 1e-9}),
+                ("exact Hessian", "exact", {}),
+                ("exact Hessian, objective unscaled", "exact", {"obj_scaling_factor": 1.0}),
+                ("exact Hessian, objective unscaled, tol 1e-9", "exact", {"obj_scaling_factor": 1.0, "tol": 1e-9}),
+                ("exact Hessian, objective x1e4", "exact", {"obj_scaling_factor": 1e4}),
+                ("exact Hessian, mu_strategy adaptive", "exact", {"mu_strategy": "adaptive"}),
+                ("exact Hessian, mu_init 1e-3", "exact", {"mu_init": 1e-3})]
 
 
 def wen(study: Study, args) -> None:
-    """Wen's cost is not convex: where IPOPT ends depends on the barrier path. Objective and forces per setting."""
+    """Wen's cost is not convex: where IPOPT ends, and how fast, depends on its Newton model and barrier path.
+    Objective and forces per setting at the study's weights, then both Newton models over the study's design."""
     rows, ref = [], None
-    for label, ipopt in WEN_BARRIERS.items():
-        ocp = study.ocp("wen", args.intervals, ipopt)
+    for label, hessian, ipopt in WEN_SETTINGS:
+        ocp = study.ocp("wen", args.intervals, ipopt, wen_hessian=hessian)
         sol, solve_s = timed_solves(ocp, study.weights("wen"), args.repeat)
         F = forces(ocp, sol.w)
         ref = F if ref is None else ref
         objective = float(np.dot(np.asarray(ocp.terms_fn(sol.w)).ravel(), study.weights("wen")))
-        rows.append([label, sol.iterations, f"{solve_s:.2f}", f"{objective:.5g}", f"{np.abs(F - ref).max():.1f}",
+        rows.append([label, sol.iterations, f"{solve_s:.2f}", f"{objective:.6g}", f"{np.abs(F - ref).max():.1f}",
                      sol.status])
     table(f"Wen's local minima: E.FE, N={args.intervals}, study weights; max|dF| against our defaults",
-          ["IPOPT setting", "iter", "solve s", "objective", "max|dF| N", "status"], rows)
+          ["setting", "iter", "solve s", "objective", "max|dF| N", "status"], rows)
+    points = pd.read_csv(REPO_ROOT / "resources" / "thesis" / DESIGN_TABLES["wen"], comment="#")
+    points = points.drop_duplicates(["p_T", "p_Q", "p_Mu"])
+    convex, exact = (study.ocp("wen", args.intervals, wen_hessian=h) for h in ("convex", "exact"))
+    rows, totals = [], np.zeros(2)
+    for r in points.itertuples():
+        w = (r.p_T, r.p_Q, r.p_Mu)
+        a, b = convex.solve(*w), exact.solve(*w)
+        obj = [float(np.dot(np.asarray(convex.terms_fn(s.w)).ravel(), w)) for s in (a, b)]
+        totals += (a.wall_s, b.wall_s)
+        rows.append([r.run, f"{r.p_T:g}", f"{r.p_Q:g}", f"{r.p_Mu:g}", a.iterations, b.iterations, f"{a.wall_s:.2f}",
+                     f"{b.wall_s:.2f}", f"{obj[0]:.6g}", f"{obj[1]:.6g}", f"{obj[0] / obj[1] - 1:+.1e}",
+                     a.status if a.status == b.status else f"{a.status}/{b.status}"])
+    rows.append(["total", "", "", "", "", "", f"{totals[0]:.1f}", f"{totals[1]:.1f}", "", "", "", ""])
+    table(f"Wen over the study's final design (Table 4.9, distinct points): E.FE, N={args.intervals}; "
+          "convex against exact Newton model of the muscle term",
+          ["run", "p_T", "p_Q", "p_Mu", "iter convex", "iter exact", "s convex", "s exact", "objective convex",
+           "objective exact", "convex/exact - 1", "status"], rows)
 
 
 def design(study: Study, args) -> None:

@@ -60,6 +60,7 @@ ocp:
   wen:
     epsilon: 1.0e+6
     torque: inverse_dynamics
+    hessian: convex
   bounds:
     velocity_rad_s: 20.0
     torque_nm: 500.0

@@ -375,6 +375,11 @@ properties:
             type: string
             enum: [inverse_dynamics, control]
             default: inverse_dynamics
+          hessian:
+            description: IPOPT's Newton model of the Wen term - convex (its second derivatives made positive semi-definite, the gradient and hence the optimum exact; 108 iterations, 4 s at the study's weights) or exact (286 iterations, 20 s, a higher local minimum; benchmarks/ocp_levers.py --sections wen).
+            type: string
+            enum: [convex, exact]
+            default: convex
       bounds:
         description: Box bounds of the problem beyond the joint limits and 0 <= F_M <= F_max.
         type: object

@@ -17,6 +17,8 @@ WEIGHTS = {"aom": (6.3e3, 1.6e-5, 0.0), "cr": (7.3e3, 1.5e-5, 8.9e-9), "fo": (7.
 
 
 def settings(model_name, cost, wen_torque="inverse_dynamics", **kw):
+    """A 3-interval problem; Wen's term with its exact Hessian unless told (nlpsol's derivatives are exact)."""
+    kw.setdefault("wen_hessian", "exact")
     return OCPSettings(model=model_name, cost=cost, n_intervals=3, wen_torque=wen_torque, **kw)
 
 
@@ -132,3 +134,61 @@ def test_derivatives_match_finite_differences(model, efe_data, rng, model_name, 
 
     fd_h = (lagrangian_gradient(x + h * v) - lagrangian_gradient(x - h * v)) / (2 * h)
     assert relative_error(fd_h, H @ v) < 1e-4
+
+
+def smooth_cbrt_derivatives(s, eps):
+    """c' and c'' of c(s) = s (s² + ε²)^(-1/3), by hand."""
+    u = s**2 + eps**2
+    return u ** (-1 / 3) - 2 / 3 * s**2 * u ** (-4 / 3), -2 * s * u ** (-4 / 3) + 16 / 9 * s**3 * u ** (-7 / 3)
+
+
+def force_indices(ocp: OCP) -> np.ndarray:
+    """(P, 7): where each collocation point's muscle forces sit in the decision vector."""
+    index = ocp.unpack(np.arange(ocp.nlp_size[0], dtype=float))["U"].astype(int)
+    return index[ocp.n:ocp.n + ocp.n_f].T[ocp.control_of_point]
+
+
+def test_wens_convex_newton_model_changes_only_the_force_curvature(model, efe_data, rng):
+    """The convex model differs from the exact Hessian only in each point's force block, by exactly what it drops
+    (a hand-written formula: |σ| for σ, no negative c''), and that block is positive semi-definite."""
+    convex = OCP(model, efe_data, settings("amm", "wen", codegen=False, wen_hessian="convex"))
+    exact = OCP(model, efe_data, settings("amm", "wen", codegen=False))
+    x, p, lam_f, lam_g = random_point(convex, rng)
+    for name in ("grad_f", "jac_g"):
+        for a, b in zip(convex.derivative_fns[name](x, p), exact.derivative_fns[name](x, p)):
+            assert relative_error(a, b) == 0.0
+    full = [np.asarray(ca.densify(o.derivative_fns["hess_lag"](x, p, lam_f, lam_g))) for o in (convex, exact)]
+    Hc, He = (H + np.triu(H, 1).T for H in full)
+    idx = force_indices(convex)
+    tau = convex.ref["tau"][:, convex.elbow]
+    quadrature = np.tile(convex.B[1:] * convex.h, convex.s.n_intervals)
+    expected = np.zeros_like(He)
+    for j, cols in enumerate(idx):
+        sigma = (x[cols] - (6.67 * tau[j] + 7.57)) / convex.pcsa
+        d1, d2 = smooth_cbrt_derivatives(np.sum(sigma**3), convex.s.wen_epsilon)
+        g = 3 * sigma**2 / convex.pcsa
+        drop = d1 * np.diag(6 * (np.abs(sigma) - sigma) / convex.pcsa**2) + (max(d2, 0.0) - d2) * np.outer(g, g)
+        expected[np.ix_(cols, cols)] = lam_f * p[2] * quadrature[j] * drop
+        block = d1 * np.diag(6 * np.abs(sigma) / convex.pcsa**2) + max(d2, 0.0) * np.outer(g, g)
+        assert np.linalg.eigvalsh(block).min() >= -1e-12 * np.abs(block).max()
+    assert np.abs(expected).max() > 0  # the random point has muscles below their co-contraction force
+    assert relative_error(Hc - He, expected) < 1e-8
+
+
+def test_wens_convex_model_solves_the_exact_problem(model, efe_data):
+    """The model changes IPOPT's steps, not the KKT conditions: from the convex model's primal-dual solution,
+    IPOPT with the exact Hessian stops at once, where it started."""
+    weights = WEIGHTS["wen"]
+    convex, exact = (OCP(model, efe_data, settings("amm", "wen", codegen=False, wen_hessian=h, ipopt={"tol": 1e-8}))
+                     for h in ("convex", "exact"))
+    sol = convex.solve(*weights)
+    assert sol.success, sol.status
+    check = exact.solve(*weights, warm_start=sol.primal_dual)
+    assert check.success and check.iterations <= 2, (check.status, check.iterations)  # 5 from a neighbour
+    dF = np.abs(exact.unpack(check.w)["U"] - convex.unpack(sol.w)["U"])[exact.n:]
+    assert (dF / exact.fmax[:, None]).max() < 1e-3
+
+
+def test_plain_derivatives_refuse_the_convex_model():
+    with pytest.raises(ValueError, match="wen_hessian"):
+        OCPSettings(model="amm", cost="wen", derivatives="plain", wen_hessian="convex")

@@ -38,13 +38,14 @@ from exomuscle.model.definition import Model
 from exomuscle.model.symbolic import SymbolicModel
 from exomuscle.muscles.definition import MUSCLES, load_parameters
 from exomuscle.muscles.geometry import MuscleGeometry
-from exomuscle.ocp.costs import COSTS, muscle_cost
+from exomuscle.ocp.costs import COSTS, muscle_cost, wen_convex_hessian
 from exomuscle.stages.kinematics import POSE_COLUMNS
 
 log = logging.getLogger(__name__)
 MODELS = ("aom", "amm")
 DERIVATIVES = ("structured", "plain")
 CONTROLS = ("interval", "collocation")
+WEN_HESSIANS = ("convex", "exact")
 ELBOW = "elbow_flexion"
 
 
@@ -88,6 +89,7 @@ class OCPSettings:
     beta_elbow: float = 1000.0
     wen_epsilon: float = 1e6  # (N/m²)³: the cube root is smoothed where the net stress is below 1e2 N/m²
     wen_torque: str = "inverse_dynamics"  # or "control": x_s from the residual elbow torque Q_H,E
+    wen_hessian: str = "convex"  # IPOPT's Newton model of Wen's term: convexified (costs.wen_convex_hessian) or exact
     muscle_variant: str = "corrected"
     conditional_switch_deg: float = 2.0
     velocity_bound: float = 20.0     # rad/s
@@ -106,6 +108,10 @@ class OCPSettings:
             raise ValueError(f"muscle cost {self.cost!r} is not one of {COSTS}")
         if self.wen_torque not in ("inverse_dynamics", "control"):
             raise ValueError(f"wen_torque {self.wen_torque!r} must be 'inverse_dynamics' or 'control'")
+        if self.wen_hessian not in WEN_HESSIANS:
+            raise ValueError(f"wen_hessian {self.wen_hessian!r} is not one of {WEN_HESSIANS}")
+        if self.derivatives == "plain" and self.model == "amm" and self.cost == "wen" and self.wen_hessian != "exact":
+            raise ValueError("derivatives 'plain' let nlpsol differentiate the NLP: it needs wen_hessian 'exact'")
         if self.controls not in CONTROLS:
             raise ValueError(f"controls {self.controls!r} is not one of {CONTROLS}")
         if self.derivatives not in DERIVATIVES:
@@ -122,10 +128,11 @@ class OCPSettings:
 DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver": "mumps",
                  "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
                  "mumps_mem_percent": 100, "mu_strategy": "adaptive", "obj_scaling_factor": 1e3, "sb": "yes"}
-# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces) and needs ~300 iterations: on
-# E.FE at the study's weights the monotone update reaches 0.012846 in 286 iterations (19 s); the adaptive one
-# 0.012792 in 1276, tol 1e-9 0.0127, objective x1e4 0.012805 in 350, forces within 23-123 N of each other
-# (benchmarks/ocp_levers.py --sections wen). Unscaled, IPOPT stopped at 0.0222 in 53 iterations, 520 N away.
+# Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces); with its exact Hessian IPOPT
+# corrects the inertia at almost every step and creeps: 286 iterations, 22 s, to 0.012846 on E.FE at the study's
+# weights. With the convex Newton model (OCPSettings.wen_hessian) the monotone update reaches 0.012769 in 108
+# iterations, 4.5 s (adaptive: 0.012732 in 135, 6.5 s); the lowest minimum seen, 0.012700, took the exact
+# Hessian 676 iterations, unscaled at tol 1e-9 (benchmarks/ocp_levers.py --sections wen; also the study's design).
 COST_IPOPT = {"wen": {"mu_strategy": "monotone"}}
 # A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
 WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
@@ -212,6 +219,14 @@ class OCP:
         # subexpressions (same values, computed once) cuts the residual from 4 200 to 2 800 instructions, and its
         # Jacobian and Hessian by 20 % and 16 %, which is compile and evaluation time saved.
         residual, terms = ca.cse(residual), ca.cse(terms)
+        # Wen's term enters IPOPT's Newton model through a convex stand-in for its second derivatives (in F only:
+        # with wen_torque "control" those in Q_E are left out as well); gradient and constraints stay exact.
+        self.muscle_curvature = None
+        if self.muscles and self.s.cost == "wen" and self.s.wen_hessian == "convex":
+            ny = 4 * n + nf  # y = [x, a, u]: the forces are its last nf entries
+            H = ca.SX(ny, ny)
+            H[ny - nf:, ny - nf:] = w * wen_convex_hessian(F, self.pcsa, torque, self.s.wen_epsilon)
+            self.muscle_curvature = ca.Function("muscle_curvature", [x, a, u, qref, grav, tau_ref, w], [H])
         return ca.Function("point", [x, a, u, qref, grav, tau_ref, w], [residual, terms],
                            ["x", "a", "u", "qref", "g", "tau_ref", "w"], ["residual", "terms"])
 
@@ -395,7 +410,8 @@ class PointwiseNLP:
         self.n_x = w.shape[0]
         self.n_eq = d * (3 * n)                          # equations of one interval: (colloc 2n, residual n) x d
         self.n_g = N * self.n_eq + 2 * n * N             # + continuity
-        fns = _compiled(self._point_derivatives(point), s) if s.codegen else self._point_derivatives(point)
+        fns = self._point_derivatives(point, ocp.muscle_curvature)
+        fns = _compiled(fns, s) if s.codegen else fns
         self.fns = {k: f.map(self.P, "serial") for k, f in fns.items()}
         self.sp = {k: f.sparsity_out(f.n_out() - 1) for k, f in fns.items()}
         self.columns = self._point_columns()
@@ -412,10 +428,11 @@ class PointwiseNLP:
 
     # --- the point and its derivatives ----------------------------------------------------------------
     @staticmethod
-    def _point_derivatives(point: ca.Function) -> dict[str, ca.Function]:
+    def _point_derivatives(point: ca.Function, muscle_curvature: ca.Function | None = None) -> dict[str, ca.Function]:
         """SX functions of one point, y = [x, a, u] its variables; σ weighs the terms (σ = λ_f p), λ the
         residual: residual, terms, jac -> (residual, d residual/dy), grad -> (σ·terms, d(σ·terms)/dy),
-        hess -> triu d²(λ·residual + σ·terms)/dy²."""
+        hess -> triu d²(λ·residual + σ·terms)/dy², or with `muscle_curvature` that in place of the muscle
+        term's own second derivatives."""
         args = point.sx_in()
         y = ca.vertcat(*args[:3])
         residual, terms = point(*args)
@@ -423,12 +440,17 @@ class PointwiseNLP:
         lam = ca.SX.sym("lam", residual.shape[0])
         weighted = ca.dot(sigma, terms)
         lagrangian = ca.dot(lam, residual) + weighted
+        if muscle_curvature is None:
+            hess = ca.hessian(lagrangian, y)[0]
+        else:
+            exact = ca.dot(lam, residual) + ca.dot(sigma[:2], terms[:2])
+            hess = ca.hessian(exact, y)[0] + sigma[2] * muscle_curvature(*args)
         return {
             "residual": ca.Function("exo_point_residual", args, [residual]),
             "terms": ca.Function("exo_point_terms", args, [terms]),
             "jac": ca.Function("exo_point_jac", args, [residual, ca.jacobian(residual, y)]),
             "grad": ca.Function("exo_point_grad", args + [sigma], [weighted, ca.densify(ca.gradient(weighted, y))]),
-            "hess": ca.Function("exo_point_hess", args + [lam, sigma], [ca.triu(ca.hessian(lagrangian, y)[0])]),
+            "hess": ca.Function("exo_point_hess", args + [lam, sigma], [ca.triu(hess)]),
         }
 
     def _args(self, w: ca.MX) -> list:

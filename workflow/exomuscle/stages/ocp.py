@@ -38,7 +38,8 @@ def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSet
     return OCPSettings(model=model, cost=cost, n_intervals=solver_cfg["n_intervals"], degree=solver_cfg["degree"],
                        controls=solver_cfg["controls"],
                        beta_elbow=solver_cfg["beta_elbow"], wen_epsilon=solver_cfg["wen"]["epsilon"],
-                       wen_torque=solver_cfg["wen"]["torque"], muscle_variant=muscles_cfg["variant"],
+                       wen_torque=solver_cfg["wen"]["torque"], wen_hessian=solver_cfg["wen"]["hessian"],
+                       muscle_variant=muscles_cfg["variant"],
                        conditional_switch_deg=muscles_cfg["conditional_switch_deg"],
                        velocity_bound=solver_cfg["bounds"]["velocity_rad_s"],
                        torque_bound=solver_cfg["bounds"]["torque_nm"], ipopt=dict(solver_cfg["ipopt"]))
