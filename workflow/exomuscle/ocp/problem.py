@@ -219,16 +219,24 @@ class OCP:
         # subexpressions (same values, computed once) cuts the residual from 4 200 to 2 800 instructions, and its
         # Jacobian and Hessian by 20 % and 16 %, which is compile and evaluation time saved.
         residual, terms = ca.cse(residual), ca.cse(terms)
-        # Wen's term enters IPOPT's Newton model through a convex stand-in for its second derivatives (in F only:
-        # with wen_torque "control" those in Q_E are left out as well); gradient and constraints stay exact.
-        self.muscle_curvature = None
-        if self.muscles and self.s.cost == "wen" and self.s.wen_hessian == "convex":
-            ny = 4 * n + nf  # y = [x, a, u]: the forces are its last nf entries
-            H = ca.SX(ny, ny)
-            H[ny - nf:, ny - nf:] = w * wen_convex_hessian(F, self.pcsa, torque, self.s.wen_epsilon)
-            self.muscle_curvature = ca.Function("muscle_curvature", [x, a, u, qref, grav, tau_ref, w], [H])
         return ca.Function("point", [x, a, u, qref, grav, tau_ref, w], [residual, terms],
                            ["x", "a", "u", "qref", "g", "tau_ref", "w"], ["residual", "terms"])
+
+    def _muscle_curvature(self, point: ca.Function) -> ca.Function | None:
+        """What IPOPT's Newton model takes for the muscle term's second derivatives in y = [x, a, u] at one point,
+        with the point function's inputs; None: the term's own.
+
+        Wen's term gets a convex stand-in (costs.wen_convex_hessian), in F only (with wen_torque "control" those
+        in Q_E are left out as well); the gradient and the constraints stay exact, hence the optimality conditions."""
+        if not (self.muscles and self.s.cost == "wen" and self.s.wen_hessian == "convex"):
+            return None
+        args = point.sx_in()
+        u, tau_ref, w = args[2], args[5], args[6]
+        ny = sum(a.shape[0] for a in args[:3])
+        torque = tau_ref if self.s.wen_torque == "inverse_dynamics" else u[self.elbow]
+        H = ca.SX(ny, ny)
+        H[ny - self.n_f:, ny - self.n_f:] = w * wen_convex_hessian(u[self.n:], self.pcsa, torque, self.s.wen_epsilon)
+        return ca.Function("muscle_curvature", args, [H])
 
     def _interval_function(self, point: ca.Function) -> ca.Function:
         """One interval: collocation equations and point residuals, interleaved per point, and the terms."""
@@ -410,7 +418,7 @@ class PointwiseNLP:
         self.n_x = w.shape[0]
         self.n_eq = d * (3 * n)                          # equations of one interval: (colloc 2n, residual n) x d
         self.n_g = N * self.n_eq + 2 * n * N             # + continuity
-        fns = self._point_derivatives(point, ocp.muscle_curvature)
+        fns = self._point_derivatives(point, ocp._muscle_curvature(point))
         fns = _compiled(fns, s) if s.codegen else fns
         self.fns = {k: f.map(self.P, "serial") for k, f in fns.items()}
         self.sp = {k: f.sparsity_out(f.n_out() - 1) for k, f in fns.items()}
