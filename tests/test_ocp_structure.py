@@ -192,3 +192,23 @@ def test_wens_convex_model_solves_the_exact_problem(model, efe_data):
 def test_plain_derivatives_refuse_the_convex_model():
     with pytest.raises(ValueError, match="wen_hessian"):
         OCPSettings(model="amm", cost="wen", derivatives="plain", wen_hessian="convex")
+
+
+def test_an_optimised_compile_over_its_cpu_limit_falls_back_to_O0(tmp_path, monkeypatch):
+    """A compiler that spins at -Og is stopped by its CPU-time limit; the -O0 library is built and used, and the
+    cache remembers not to try -Og again."""
+    from exomuscle.ocp import problem
+
+    fake_cc = tmp_path / "cc"
+    fake_cc.write_text('#!/bin/sh\ncase " $* " in *" -Og "*) while :; do :; done;; esac\nexec cc "$@"\n')
+    fake_cc.chmod(0o755)
+    monkeypatch.setattr(problem, "OPTIMISED_CPU_LIMIT_S", 1)
+    x = ca.SX.sym("x", 3)
+    f = ca.Function("exo_test_fn", [x], [ca.sin(x) * ca.dot(x, x)])
+    job = problem._CompileJob(f, str(fake_cc), tmp_path / "cache", "-Og")
+    job.compile()
+    assert job.gave_up.exists() and job.cached() == job.libraries["-O0"]
+    compiled = ca.external("exo_test_fn", str(job.cached()))
+    assert np.allclose(np.asarray(compiled([0.3, -1.2, 2.0])), np.asarray(f([0.3, -1.2, 2.0])), rtol=0, atol=1e-15)
+    again = problem._CompileJob(f, str(fake_cc), tmp_path / "cache", "-Og")
+    assert again.cached() == job.libraries["-O0"]

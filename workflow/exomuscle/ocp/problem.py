@@ -20,7 +20,6 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
-import signal
 import subprocess
 import tempfile
 import time
@@ -550,10 +549,12 @@ class PointwiseNLP:
 # compiles in 3 s (-O1 runs no faster and compiles in 18 s). gcc's register allocator takes 12.5 s on the smaller
 # AOM Hessian (60 000 instructions), whose model solves in 5 iterations: -O0 there (1.7 s). The Jacobians gain
 # 1.6x from -Og, ~2 % of a solve, for 5 s more: -O0. Since the allocator's cost depends on the compiler, an -Og
-# compile is also time-boxed and falls back to -O0 (the same arithmetic, bit for bit, only slower).
+# compile is also limited and falls back to -O0 (the same arithmetic, bit for bit, only slower). The limit is
+# the compiler's CPU time, not wall time: under a pipeline's parallel jobs the 3 s compile took over 6 s of wall
+# time, and the fallback, kept in the cache, left that machine's Crowninshield solves 40 % slower for good.
 CODEGEN_FLAGS = ("-g0", "-shared", "-fPIC")
 OPTIMISED = {("amm", "hess"): "-Og"}  # (model, function); the others: -O0
-OPTIMISED_TIMEOUT_S = 6.0
+OPTIMISED_CPU_LIMIT_S = 6
 
 
 def _compiled(functions: dict[str, ca.Function], settings: OCPSettings) -> dict[str, ca.Function]:
@@ -587,7 +588,7 @@ class _CompileJob:
         self.source, self.compiler, self.name = cg.dump(), compiler, f.name()
         self.levels = [level] if level == "-O0" else [level, "-O0"]
         self.libraries = {lv: cache / f"{self.name}_{self._key(lv)}.so" for lv in self.levels}
-        self.gave_up = self.libraries[self.levels[0]].with_suffix(".timeout")  # the optimised compile timed out
+        self.gave_up = self.libraries[self.levels[0]].with_suffix(".timeout")  # the optimised compile hit its limit
 
     def _key(self, level: str) -> str:
         return hashlib.sha256("\n".join([self.source, self.compiler, level, *CODEGEN_FLAGS]).encode()).hexdigest()[:20]
@@ -598,14 +599,16 @@ class _CompileJob:
 
     def compile(self) -> None:
         for level in self.levels:
-            timeout = None if level == "-O0" else OPTIMISED_TIMEOUT_S
+            limit = None if level == "-O0" else OPTIMISED_CPU_LIMIT_S
             if level != "-O0" and self.gave_up.exists():
                 continue
             try:
-                _compile(self.source, self.libraries[level], self.compiler, (level, *CODEGEN_FLAGS), timeout)
+                _compile(self.source, self.libraries[level], self.compiler, (level, *CODEGEN_FLAGS), limit)
                 return
-            except subprocess.TimeoutExpired:
-                log.info("%s: %s compile took over %.0f s, using -O0", self.name, level, timeout)
+            except subprocess.CalledProcessError:
+                if limit is None:
+                    raise
+                log.info("%s: %s compile stopped at %d s of CPU time, using -O0", self.name, level, limit)
                 self.gave_up.touch()
 
 
@@ -614,24 +617,20 @@ def _cpus() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-def _compile(source: str, library: Path, compiler: str, flags: tuple[str, ...], timeout: float | None) -> None:
-    """Compile in a private temporary directory, then move into place atomically (parallel jobs may race)."""
+def _compile(source: str, library: Path, compiler: str, flags: tuple[str, ...], cpu_limit_s: int | None) -> None:
+    """Compile in a private temporary directory, then move into place atomically (parallel jobs may race).
+    With `cpu_limit_s` the compiler's processes get that much CPU time each (ulimit -t), then are stopped."""
     library.parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory(dir=library.parent) as tmp:
         c_file, so_file = Path(tmp) / "f.c", Path(tmp) / "f.so"
         c_file.write_text(source)
-        # its own process group, so that a timeout stops the compiler proper (cc1), not just the gcc driver
-        proc = subprocess.Popen([compiler, *flags, str(c_file), "-o", str(so_file), "-lm"], stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, start_new_session=True)
-        try:
-            out, _ = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            raise
+        command = [compiler, *flags, str(c_file), "-o", str(so_file), "-lm"]
+        if cpu_limit_s is not None:
+            command = ["sh", "-c", f'ulimit -t {int(cpu_limit_s)} && exec "$0" "$@"', *command]
+        proc = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
         if proc.returncode:
-            raise subprocess.CalledProcessError(proc.returncode, proc.args, out)
+            raise subprocess.CalledProcessError(proc.returncode, proc.args, proc.stdout)
         os.replace(so_file, library)
     log.info("compiled %s in %.1f s", library.name, time.perf_counter() - t0)
 
