@@ -237,15 +237,16 @@ def intervals(study: Study, args) -> None:
 
 
 # (label, Newton model of Wen's term, IPOPT options on our defaults)
-WEN_SETTINGS = [("our defaults (convex Hessian, monotone, objective x1e3)", "convex", {}),
-                ("convex Hessian, mu_strategy adaptive", "convex", {"mu_strategy": "adaptive"}),
+WEN_SETTINGS = [("our defaults (convex Hessian, monotone, mu_init 1e-3, objective x1e3)", "convex", {}),
+                ("convex Hessian, mu_init 0.1 (IPOPT's)", "convex", {"mu_init": 0.1}),
+                ("convex Hessian, mu_strategy adaptive", "convex", {"mu_strategy": "adaptive", "mu_init": 0.1}),
                 ("convex Hessian, tol 1e-9", "convex", {"tol": 1e-9}),
                 ("exact Hessian", "exact", {}),
-                ("exact Hessian, objective unscaled", "exact", {"obj_scaling_factor": 1.0}),
-                ("exact Hessian, objective unscaled, tol 1e-9", "exact", {"obj_scaling_factor": 1.0, "tol": 1e-9}),
-                ("exact Hessian, objective x1e4", "exact", {"obj_scaling_factor": 1e4}),
-                ("exact Hessian, mu_strategy adaptive", "exact", {"mu_strategy": "adaptive"}),
-                ("exact Hessian, mu_init 1e-3", "exact", {"mu_init": 1e-3})]
+                ("exact Hessian, mu_init 0.1", "exact", {"mu_init": 0.1}),
+                ("exact Hessian, mu_init 0.1, objective unscaled", "exact",
+                 {"mu_init": 0.1, "obj_scaling_factor": 1.0}),
+                ("exact Hessian, mu_init 0.1, objective unscaled, tol 1e-9", "exact",
+                 {"mu_init": 0.1, "obj_scaling_factor": 1.0, "tol": 1e-9})]
 
 
 def wen(study: Study, args) -> None:

@@ -33,10 +33,14 @@ def forster(F, fmax, xs: float = FORSTER_XS):
     return ca.sumsqr(F / fmax - xs)
 
 
+def wen_stresses(F, pcsa, elbow_torque):
+    """σ = (F - x_s)/PCSA with x_s = 6.67 Q_E + 7.57: each muscle's stress above its co-contraction force."""
+    return (F - (WEN_SLOPE * elbow_torque + WEN_OFFSET)) / pcsa
+
+
 def wen(F, pcsa, elbow_torque, epsilon: float):
-    """Eq. 4.9: cbrt(Σ ((F - x_s)/PCSA)³) with x_s = 6.67 Q_E + 7.57."""
-    xs = WEN_SLOPE * elbow_torque + WEN_OFFSET
-    return smooth_cbrt(ca.sum1(((F - xs) / pcsa) ** 3), epsilon)
+    """Eq. 4.9: cbrt(Σ σ³)."""
+    return smooth_cbrt(ca.sum1(wen_stresses(F, pcsa, elbow_torque) ** 3), epsilon)
 
 
 def wen_convex_hessian(F, pcsa, elbow_torque, epsilon: float):
@@ -46,8 +50,7 @@ def wen_convex_hessian(F, pcsa, elbow_torque, epsilon: float):
     c'(S) diag(6 σ_i / PCSA_i²) + c''(S) ∇S ∇Sᵀ: indefinite wherever a muscle is below its co-contraction force
     (σ_i < 0) and, for S > 0, along ∇S. Taking |σ_i| and dropping a negative c'' keeps what is exact where the
     cost is convex and makes the model convex elsewhere; the gradient, hence the solution, stays exact."""
-    xs = WEN_SLOPE * elbow_torque + WEN_OFFSET
-    sigma = (F - xs) / pcsa
+    sigma = wen_stresses(F, pcsa, elbow_torque)
     s = ca.SX.sym("s")
     c = smooth_cbrt(s, epsilon)
     dc = ca.gradient(c, s)

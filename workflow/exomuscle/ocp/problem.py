@@ -128,11 +128,13 @@ DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver
                  "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
                  "mumps_mem_percent": 100, "mu_strategy": "adaptive", "obj_scaling_factor": 1e3, "sb": "yes"}
 # Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces); with its exact Hessian IPOPT
-# corrects the inertia at almost every step and creeps: 286 iterations, 22 s, to 0.012846 on E.FE at the study's
-# weights. With the convex Newton model (OCPSettings.wen_hessian) the monotone update reaches 0.012769 in 108
-# iterations, 4.5 s (adaptive: 0.012732 in 135, 6.5 s); the lowest minimum seen, 0.012700, took the exact
-# Hessian 676 iterations, unscaled at tol 1e-9 (benchmarks/ocp_levers.py --sections wen; also the study's design).
-COST_IPOPT = {"wen": {"mu_strategy": "monotone"}}
+# corrects the inertia at almost every step and creeps (286 iterations, 22 s on E.FE at the study's weights).
+# With the convex Newton model (OCPSettings.wen_hessian) the monotone barrier update from IPOPT's mu_init 0.1
+# takes 108 iterations, 4.5 s; from mu_init 1e-3, 70 and 3.6 s, to a lower minimum (most forces end at their
+# zero bound, where a small barrier starts them). Over the study's Wen design mu_init 1e-3 takes 54 s instead of
+# 81 s and ends lower at 11 of 15 points, at most 0.9 % higher at the others (benchmarks/ocp_levers.py --sections
+# wen).
+COST_IPOPT = {"wen": {"mu_strategy": "monotone", "mu_init": 1e-3}}
 # A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
 WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
                     "warm_start_slack_bound_push": 1e-9, "warm_start_slack_bound_frac": 1e-9,
@@ -211,8 +213,7 @@ class OCP:
         residual = self.sym.inverse_dynamics(q, v, a, grav) - applied
         JM = 0
         if self.muscles:
-            torque = tau_ref if self.s.wen_torque == "inverse_dynamics" else Q[self.elbow]
-            JM = w * muscle_cost(self.s.cost, F, self.fmax, self.pcsa, torque, self.s.wen_epsilon)
+            JM = w * muscle_cost(self.s.cost, F, self.fmax, self.pcsa, self._wen_torque(u, tau_ref), self.s.wen_epsilon)
         terms = ca.vertcat(w * ca.sumsqr(q - qref), w * ca.sum1(beta * Q**2), JM)
         # Inverse dynamics and the muscle paths build the same rotations from q separately: merging the common
         # subexpressions (same values, computed once) cuts the residual from 4 200 to 2 800 instructions, and its
@@ -232,10 +233,14 @@ class OCP:
         args = point.sx_in()
         u, tau_ref, w = args[2], args[5], args[6]
         ny = sum(a.shape[0] for a in args[:3])
-        torque = tau_ref if self.s.wen_torque == "inverse_dynamics" else u[self.elbow]
         H = ca.SX(ny, ny)
-        H[ny - self.n_f:, ny - self.n_f:] = w * wen_convex_hessian(u[self.n:], self.pcsa, torque, self.s.wen_epsilon)
+        H[ny - self.n_f:, ny - self.n_f:] = w * wen_convex_hessian(u[self.n:], self.pcsa, self._wen_torque(u, tau_ref),
+                                                                   self.s.wen_epsilon)
         return ca.Function("muscle_curvature", args, [H])
+
+    def _wen_torque(self, u, tau_ref):
+        """The elbow torque in Wen's x_s: the identified one, or the residual control Q_H,E."""
+        return tau_ref if self.s.wen_torque == "inverse_dynamics" else u[self.elbow]
 
     def _interval_function(self, point: ca.Function) -> ca.Function:
         """One interval: collocation equations and point residuals, interleaved per point, and the terms."""
@@ -588,7 +593,9 @@ class _CompileJob:
         self.source, self.compiler, self.name = cg.dump(), compiler, f.name()
         self.levels = [level] if level == "-O0" else [level, "-O0"]
         self.libraries = {lv: cache / f"{self.name}_{self._key(lv)}.so" for lv in self.levels}
-        self.gave_up = self.libraries[self.levels[0]].with_suffix(".timeout")  # the optimised compile hit its limit
+        # the optimised compile failed or hit its CPU limit (a new suffix: markers of the old wall-time limit,
+        # which load could trip, are not trusted)
+        self.gave_up = self.libraries[self.levels[0]].with_suffix(".cpu-limit")
 
     def _key(self, level: str) -> str:
         return hashlib.sha256("\n".join([self.source, self.compiler, level, *CODEGEN_FLAGS]).encode()).hexdigest()[:20]
@@ -605,10 +612,12 @@ class _CompileJob:
             try:
                 _compile(self.source, self.libraries[level], self.compiler, (level, *CODEGEN_FLAGS), limit)
                 return
-            except subprocess.CalledProcessError:
+            except subprocess.CalledProcessError as err:
                 if limit is None:
                     raise
-                log.info("%s: %s compile stopped at %d s of CPU time, using -O0", self.name, level, limit)
+                last = (err.output or "").strip().splitlines()[-1:] or ["no output"]
+                log.info("%s: %s compile failed or exceeded %d s of CPU time (%s), using -O0", self.name, level,
+                         limit, last[0])
                 self.gave_up.touch()
 
 
