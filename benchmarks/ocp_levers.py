@@ -247,6 +247,7 @@ WEN_SETTINGS = [("our defaults (convex Hessian, monotone, mu_init 1e-3, objectiv
                  {"mu_init": 0.1, "obj_scaling_factor": 1.0}),
                 ("exact Hessian, mu_init 0.1, objective unscaled, tol 1e-9", "exact",
                  {"mu_init": 0.1, "obj_scaling_factor": 1.0, "tol": 1e-9})]
+WEN_DESIGN_SETTINGS = (0, 1, 4)  # over the study's design: our defaults, IPOPT's mu_init, the exact Hessian
 
 
 def wen(study: Study, args) -> None:
@@ -265,21 +266,27 @@ def wen(study: Study, args) -> None:
           ["setting", "iter", "solve s", "objective", "max|dF| N", "status"], rows)
     points = pd.read_csv(REPO_ROOT / "resources" / "thesis" / DESIGN_TABLES["wen"], comment="#")
     points = points.drop_duplicates(["p_T", "p_Q", "p_Mu"])
-    convex, exact = (study.ocp("wen", args.intervals, wen_hessian=h) for h in ("convex", "exact"))
-    rows, totals = [], np.zeros(2)
+    settings = [WEN_SETTINGS[i] for i in WEN_DESIGN_SETTINGS]
+    ocps = [study.ocp("wen", args.intervals, ipopt, wen_hessian=hessian) for _, hessian, ipopt in settings]
+    rows, totals, lowest = [], np.zeros(len(ocps)), np.zeros(len(ocps), int)
     for r in points.itertuples():
         w = (r.p_T, r.p_Q, r.p_Mu)
-        a, b = convex.solve(*w), exact.solve(*w)
-        obj = [float(np.dot(np.asarray(convex.terms_fn(s.w)).ravel(), w)) for s in (a, b)]
-        totals += (a.wall_s, b.wall_s)
-        rows.append([r.run, f"{r.p_T:g}", f"{r.p_Q:g}", f"{r.p_Mu:g}", a.iterations, b.iterations, f"{a.wall_s:.2f}",
-                     f"{b.wall_s:.2f}", f"{obj[0]:.6g}", f"{obj[1]:.6g}", f"{obj[0] / obj[1] - 1:+.1e}",
-                     a.status if a.status == b.status else f"{a.status}/{b.status}"])
-    rows.append(["total", "", "", "", "", "", f"{totals[0]:.1f}", f"{totals[1]:.1f}", "", "", "", ""])
+        sols = [o.solve(*w) for o in ocps]
+        obj = np.array([float(np.dot(np.asarray(o.terms_fn(s.w)).ravel(), w)) for o, s in zip(ocps, sols)])
+        totals += [s.wall_s for s in sols]
+        lowest += obj <= obj.min() + 1e-9 * abs(obj.min())
+        rows.append([r.run, f"{r.p_T:g}", f"{r.p_Q:g}", f"{r.p_Mu:g}", *(s.iterations for s in sols),
+                     *(f"{s.wall_s:.2f}" for s in sols), *(f"{v:.6g}" for v in obj),
+                     f"{(obj[1:] - obj[0]).max() / abs(obj[0]):+.1e}", "/".join(sorted({s.status for s in sols}))])
+    k = len(ocps)
+    rows.append(["total", "", "", "", *[""] * k, *(f"{t:.1f}" for t in totals), *[""] * k, "", ""])
+    rows.append(["lowest at", "", "", "", *[""] * k, *[""] * k, *(f"{n} runs" for n in lowest), "", ""])
+    labels = ["A", "B", "C"][:k]
     table(f"Wen over the study's final design (Table 4.9, distinct points): E.FE, N={args.intervals}; "
-          "convex against exact Newton model of the muscle term",
-          ["run", "p_T", "p_Q", "p_Mu", "iter convex", "iter exact", "s convex", "s exact", "objective convex",
-           "objective exact", "convex/exact - 1", "status"], rows)
+          + "; ".join(f"{x} = {label}" for x, (label, _, _) in zip(labels, settings))
+          + "; max (obj_other - obj_A) / |obj_A|: how much the others end above (+) or below (-) A",
+          ["run", "p_T", "p_Q", "p_Mu", *(f"iter {x}" for x in labels), *(f"s {x}" for x in labels),
+           *(f"objective {x}" for x in labels), "others - A", "status"], rows)
 
 
 def design(study: Study, args) -> None:

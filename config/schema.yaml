@@ -376,7 +376,7 @@ properties:
             enum: [inverse_dynamics, control]
             default: inverse_dynamics
           hessian:
-            description: IPOPT's Newton model of the Wen term - convex (its second derivatives made positive semi-definite, the gradient and hence the optimum exact; 108 iterations, 4.5 s at the study's weights) or exact (286 iterations, 22 s, a higher local minimum; benchmarks/ocp_levers.py --sections wen).
+            description: IPOPT's Newton model of the Wen term - convex (its second derivatives made positive semi-definite, the gradient and hence the optimum exact; 70 iterations, 2.8 s at the study's weights) or exact (284 iterations, 22 s, a higher local minimum; benchmarks/ocp_levers.py --sections wen).
             type: string
             enum: [convex, exact]
             default: convex

@@ -128,12 +128,12 @@ DEFAULT_IPOPT = {"print_level": 0, "tol": 1e-6, "max_iter": 3000, "linear_solver
                  "mumps_scaling": 0, "mumps_pivot_order": 0, "mumps_permuting_scaling": 0, "mumps_pivtol": 1e-8,
                  "mumps_mem_percent": 100, "mu_strategy": "adaptive", "obj_scaling_factor": 1e3, "sb": "yes"}
 # Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces); with its exact Hessian IPOPT
-# corrects the inertia at almost every step and creeps (286 iterations, 22 s on E.FE at the study's weights).
+# corrects the inertia at almost every step and creeps (284 iterations, 22 s on E.FE at the study's weights).
 # With the convex Newton model (OCPSettings.wen_hessian) the monotone barrier update from IPOPT's mu_init 0.1
-# takes 108 iterations, 4.5 s; from mu_init 1e-3, 70 and 3.6 s, to a lower minimum (most forces end at their
-# zero bound, where a small barrier starts them). Over the study's Wen design mu_init 1e-3 takes 54 s instead of
-# 81 s and ends lower at 11 of 15 points, at most 0.9 % higher at the others (benchmarks/ocp_levers.py --sections
-# wen).
+# takes 108 iterations, 4.4 s; from mu_init 1e-3, 70 and 2.9 s, to a lower minimum (most forces end at their
+# zero bound, where a small barrier starts them). Over the study's Wen design: 52 s against 75 s (mu_init 0.1)
+# and 261 s (exact Hessian), the lowest of the three at 10 of 15 points, at most 0.9 % above the lowest at the
+# others (benchmarks/ocp_levers.py --sections wen).
 COST_IPOPT = {"wen": {"mu_strategy": "monotone", "mu_init": 1e-3}}
 # A primal-dual warm start: IPOPT takes the multipliers and does not push the point back into the interior.
 WARM_START_IPOPT = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
