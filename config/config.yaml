@@ -102,6 +102,8 @@ rsm:
     r_Q: [-8.0, -4.0]
     levels: 5
     scales: {rmse_traj_mm: log10, iter: auto, rrmse_q_pct: log10}
+    targets: {rmse_traj_mm: 0.1, iter: null, rrmse_q_pct: 1.0}
+    limits: {r_Q: [-12.0, 2.0], r_Mu: [-20.0, 2.0]}
 
 report:
   dpi: 120

@@ -620,6 +620,23 @@ properties:
               rmse_traj_mm: {description: Scale of RMSE_traj's model., $ref: "#/$defs/scale", default: log10}
               iter: {description: Scale of the iterations' model., $ref: "#/$defs/scale", default: auto}
               rrmse_q_pct: {description: Scale of rRMSE_Q's model (step 2)., $ref: "#/$defs/scale", default: log10}
+          targets:
+            description: Per response, a value good enough that anything below it is as good (the desirability's low never falls below it; when every run of a design meets it, the response is fully desirable over the whole space). Without targets, observed ranges make the best run fully desirable however good every run is, and a response that keeps improving as a ratio falls keeps moving the space (config/README.md). null for no target.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              rmse_traj_mm: {description: "RMSE_traj (mm) that is tracking enough: 0.1 mm, an order below the study's optimum (0.75 mm) and the markers' accuracy.", type: [number, "null"], exclusiveMinimum: 0, default: 0.1}
+              iter: {description: Iterations that are few enough (none by default).,  type: [number, "null"], exclusiveMinimum: 0, default: null}
+              rrmse_q_pct: {description: "rRMSE_Q (%) that is close enough to inverse dynamics: 1 %, below the study's 3.5-4.6 % at its optimum.", type: [number, "null"], exclusiveMinimum: 0, default: 1.0}
+          limits:
+            description: Per ratio factor, the decades [low, high] its space may never leave; a search whose next space would is stopped, unconverged, with the reason (a guard against a response that improves without end as a ratio falls, e.g. RMSE_traj reaching 6e-5 mm at p_Q/p_T = 1e-12 on the real-data study).
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              r_Q: {description: Limits of r_Q = log10(p_Q/p_T)., type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-12.0, 2.0]}
+              r_Mu: {description: Limits of r_Mu = log10(p_Mu/p_T)., type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-20.0, 2.0]}
 
   # --- report --------------------------------------------------------------------------------------------
   report:

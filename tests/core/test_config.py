@@ -357,6 +357,12 @@ def test_ratio_search_space_and_levels(config, schema):
     config["rsm"]["ratio"]["r_Q"] = [-8.0, -4.0]
     config["rsm"]["ratio"]["scales"]["iter"] = "sqrt"
     assert only(config, schema).startswith("rsm.ratio.scales.iter:")
+    config["rsm"]["ratio"]["scales"]["iter"] = "auto"
+    config["rsm"]["ratio"]["limits"] = {"r_Q": [-6.0, 2.0], "r_Mu": [0.0, -20.0]}
+    assert problems(config, schema) == [
+        "rsm.ratio.limits.r_Mu: the lower limit 0.0 must be below the upper limit -20.0",
+        "rsm.ratio.limits.r_Q: [-6.0, 2.0] must hold the initial space rsm.ratio.r_Q [-8.0, -4.0]",
+    ]
 
 
 # --- section and the README ----------------------------------------------------------------------------------

@@ -20,8 +20,10 @@ DESIRABILITY = {"threshold": 0.9, "scope": "space",
                 "responses": {r: {"low": 0.0, "high": None, "shape": 1.0, "weight": 1.0}
                               for r in ("rmse_traj_mm", "iter", "rrmse_q_pct")}}
 SCALES = {"rmse_traj_mm": "log10", "iter": "linear", "rrmse_q_pct": "log10"}
+NO_TARGETS = {"rmse_traj_mm": None, "iter": None, "rrmse_q_pct": None}
 CFG = {"n_center": 5, "max_iterations": 4, "desirability": DESIRABILITY,
-       "ratio": {"p_T": P_T, "r_Q": [-8.0, -4.0], "levels": 5, "scales": SCALES}}
+       "ratio": {"p_T": P_T, "r_Q": [-8.0, -4.0], "levels": 5, "scales": SCALES, "targets": NO_TARGETS,
+                 "limits": {"r_Q": [-20.0, 10.0], "r_Mu": [-30.0, 10.0]}}}
 
 
 # --- the coding --------------------------------------------------------------------------------------------
@@ -207,6 +209,64 @@ def test_the_optimum_of_power_laws_is_recovered_and_verifies(tmp_path, no_figure
     off = [abs(rsm.rsd(d_lin["optimum"]["predicted"][k], fn(r_lin)))
            for k, fn in (("rmse_traj_mm", power_law), ("iter", falling))]
     assert max(off) > 5  # 6.5 % and 7.0 %, against below 1e-6 % on the log scale
+
+
+# --- when to stop: targets and limits ------------------------------------------------------------------------
+def test_a_target_caps_the_desirability_and_a_met_response_is_desirable_everywhere():
+    capped = rsm.Desirability(target=0.1).resolved(np.array([0.05, 0.2, 0.5]))
+    assert (capped.low, capped.high) == (0.1, 0.5) and not capped.met
+    np.testing.assert_allclose(capped([0.01, 0.1, 0.3, 0.5, 0.9]), [1.0, 1.0, 0.5, 0.0, 0.0])
+    unreached = rsm.Desirability(target=0.01).resolved(np.array([0.05, 0.2]))
+    assert (unreached.low, unreached.high) == (0.05, 0.2)  # as without a target: the best run has d = 1
+    met = rsm.Desirability(target=1.0).resolved(np.array([0.05, 0.2]))
+    assert met.met and np.all(met([0.0, 0.5, 7.0]) == 1.0)
+    with pytest.raises(ValueError, match="goal 'min'"):
+        rsm.Desirability(target=1.0, goal="max").resolved(np.array([0.05, 0.2]))
+
+
+def with_targets(**targets):
+    return dict(CFG, ratio=dict(CFG["ratio"], targets={**NO_TARGETS, **targets}))
+
+
+def test_a_response_that_meets_its_target_everywhere_stops_the_search(tmp_path, no_figures):
+    """RMSE_traj keeps falling with the ratio (power_law: 2.4e-4 to 0.06 mm over [-12, -8]): without a target the
+    space moves down a decade; with a target of 0.1 mm every run meets it, D = 1 everywhere, and it converges."""
+    space, responses = {"r_Q": (-12.0, -8.0)}, {"rmse_traj_mm": lambda r: power_law(r["r_Q"]),
+                                                 "iter": lambda r: np.full(len(r["r_Q"]), 5.0)}
+    moving = ratio_iteration(tmp_path / "without", "aom", space, responses)
+    assert moving["next_space"]["r_Q"] == pytest.approx([-13.0, -9.0])
+    d = ratio_iteration(tmp_path / "with", "aom", space, responses, cfg=with_targets(rmse_traj_mm=0.1))
+    assert d["converged"] and d["final"] and d["next_space"] is None
+    assert "rmse_traj_mm meets its target (0.1) at every run" in d["reason"]
+    assert d["optimum"]["actual"]["r_Q"] == pytest.approx(-10.0)  # D = 1 everywhere: the point nearest the centre
+    assert d["skipped_responses"] == {"iter": "iter is 5 at every run: not fitted, left out of the desirability"}
+
+
+def test_a_target_moves_the_optimum_to_where_the_response_is_good_enough(tmp_path, no_figures):
+    """RMSE_traj rising with the ratio against a response falling with it: with RMSE_traj's desirability capped at
+    0.1 mm (reached at r_Q = -7.63), the optimum is the capped desirabilities' true optimum."""
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = with_targets(rmse_traj_mm=0.1)
+    cfg["ratio"]["scales"] = {"rmse_traj_mm": "log10", "iter": "log10"}
+    d = ratio_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg=cfg)
+    grid, levels = np.linspace(-8.0, -4.0, 400001), np.linspace(-8.0, -4.0, 5)
+    rmse, other = power_law(grid), falling(grid)
+    d_rmse = np.clip((power_law(levels).max() - rmse) / (power_law(levels).max() - 0.1), 0, 1)
+    d_other = np.clip(1 - other / falling(levels).max(), 0, 1)
+    r_true = grid[np.argmax(np.sqrt(d_rmse * d_other))]
+    r_target = -6.0 + math.log10(0.1 / 0.95) / 0.6
+    assert r_target < r_true and d["optimum"]["actual"]["r_Q"] == pytest.approx(r_true, abs=1e-4)
+    assert d["converged"]
+
+
+def test_a_space_that_would_leave_its_limits_stops_unconverged(tmp_path, no_figures):
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], limits={"r_Q": [-12.0, 2.0], "r_Mu": [-20.0, 2.0]}))
+    d = ratio_iteration(tmp_path, "aom", {"r_Q": (-12.0, -8.0)}, {"rmse_traj_mm": lambda r: power_law(r["r_Q"]),
+                                                                "iter": lambda r: 5.0 + (r["r_Q"] + 12.0)}, cfg=cfg)
+    assert d["final"] and not d["converged"] and d["next_space"] is None
+    assert d["reason"] == ("r_Q's optimum sits at a bound of [-12, -8] and the next space [-13, -9] leaves its "
+                           "limits [-12, 2] (rsm.ratio.limits): stopped unconverged")
+    assert d["optimum"]["actual"]["r_Q"] == pytest.approx(-12.0)  # kept: the verification solves it
 
 
 def test_step_two_with_auto_scales_and_the_summary(tmp_path, no_figures):

@@ -250,7 +250,7 @@ def _condition(error: ValidationError, root: dict) -> str:
 
 def _cross_checks(config: Any) -> list[str]:
     """Relations between keys: window order, each task's subject defined, one recording per task, the ratio
-    search's space and levels, Nyquist."""
+    search's space, levels and limits, Nyquist."""
     if not isinstance(config, Mapping):
         return []
     problems = []
@@ -277,6 +277,15 @@ def _cross_checks(config: Any) -> list[str]:
         problems.append(f"rsm.ratio.r_Q: the lower bound {r_q[0]!r} must be below the upper bound {r_q[1]!r}")
     if isinstance(levels, int) and not isinstance(levels, bool) and levels % 2 == 0:
         problems.append(f"rsm.ratio.levels: {levels!r} must be odd, so that the centre is one of the levels")
+    for factor, limits in (_get(config, "rsm", "ratio", "limits") or {}).items():
+        if not (isinstance(limits, list) and len(limits) == 2 and all(map(_is_number, limits))):
+            continue
+        if not limits[0] < limits[1]:
+            problems.append(f"rsm.ratio.limits.{factor}: the lower limit {limits[0]!r} must be below the upper "
+                            f"limit {limits[1]!r}")
+        elif factor == "r_Q" and isinstance(r_q, list) and len(r_q) == 2 and all(map(_is_number, r_q)) and not (
+                limits[0] <= r_q[0] and r_q[1] <= limits[1]):
+            problems.append(f"rsm.ratio.limits.r_Q: {limits!r} must hold the initial space rsm.ratio.r_Q {r_q!r}")
     rate, cutoff = _get(rec, "synthetic", "rate_hz"), _get(config, "kinematics", "filter", "cutoff_hz")
     if _get(rec, "source") == "synthetic" and _is_number(rate) and _is_number(cutoff) and cutoff >= rate / 2:
         problems.append(f"kinematics.filter.cutoff_hz: {cutoff!r} Hz must be below half the sampling rate "

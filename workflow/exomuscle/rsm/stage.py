@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 from pathlib import Path
 
 import pandas as pd
@@ -136,9 +137,11 @@ def with_responses(design: pd.DataFrame, solved: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dict) -> tuple[dict, dict]:
-    """Per response: its Desirability (low/high from the config, else the observed range), or the reason it is
-    left out (a response that does not vary carries no information: d would be 1 everywhere)."""
+def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dict,
+                       targets: dict[str, float | None] | None = None) -> tuple[dict, dict]:
+    """Per response: its Desirability (low/high from the config, else the observed range; a target, the ratio
+    parametrisation's rsm.ratio.targets, caps low: see surface.Desirability), or the reason it is left out (a
+    response that does not vary carries no information: d would be 1 everywhere)."""
     specs, skipped = {}, {}
     for r in responses:
         c = cfg["responses"][r]
@@ -149,8 +152,21 @@ def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dic
         high = table[r].max() if c.get("high") is None else c["high"]
         if not high > low:
             raise ValueError(f"rsm.desirability.responses.{r}: high ({high:g}) must exceed low ({low:g})")
-        specs[r] = rsm.Desirability(low=float(low), high=float(high), s=c["shape"], weight=c["weight"])
+        target = (targets or {}).get(r)
+        specs[r] = rsm.Desirability(low=float(low), high=float(high), s=c["shape"], weight=c["weight"],
+                                    target=None if target is None else float(target)).resolved(table[r])
     return specs, skipped
+
+
+def _limit_breaches(space: dict, new_space: dict, limits: dict[str, list[float]]) -> dict[str, str]:
+    """The factors whose next space would leave the ratio search's limits (rsm.ratio.limits), and why."""
+    out = {}
+    for f, (low, high) in new_space.items():
+        lo, hi = limits.get(f, (-math.inf, math.inf))
+        if tuple(new_space[f]) != tuple(space[f]) and (low < lo or high > hi):
+            out[f] = (f"{f}'s optimum sits at a bound of [{space[f][0]:g}, {space[f][1]:g}] and the next space "
+                      f"[{low:g}, {high:g}] leaves its limits [{lo:g}, {hi:g}] (rsm.ratio.limits)")
+    return out
 
 
 def solved_design(design_csv: str, responses_csv: str, out: Path) -> tuple[pd.DataFrame, str | None]:
@@ -165,12 +181,13 @@ def solved_design(design_csv: str, responses_csv: str, out: Path) -> tuple[pd.Da
 
 
 def fit_design(table: pd.DataFrame, space: dict, variant: str, rsm_cfg: dict, out: Path,
-               scales: dict[str, str] | None = None):
+               scales: dict[str, str] | None = None, targets: dict[str, float | None] | None = None):
     """Quadratic fits of the responses that vary (written to out) and their desirability specifications.
     `scales` (the ratio parametrisation's rsm.ratio.scales) models a response on the log10 scale ("log10"), on
     its own ("linear") or on the one its residuals call for ("auto": response_scales); the decisions, with the
-    evidence, are written to out/scales.csv and returned as a fourth value (None without `scales`)."""
-    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"])
+    evidence, are written to out/scales.csv and returned as a fourth value (None without `scales`). `targets`
+    (rsm.ratio.targets) are the responses' good-enough values (desirability_specs)."""
+    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"], targets)
     if not specs:
         raise ValueError(f"{variant}: no response varies over the design")
     factors = [doe.coded_name(f) for f in space]
@@ -226,7 +243,8 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                                                        reason=failed))
     by_ratio = space_info.parametrisation == ratio.NAME
     scales = rsm_cfg["ratio"]["scales"] if by_ratio else None
-    fits, specs, skipped, chosen = fit_design(table, space, variant, rsm_cfg, out, scales)
+    targets = rsm_cfg["ratio"]["targets"] if by_ratio else None
+    fits, specs, skipped, chosen = fit_design(table, space, variant, rsm_cfg, out, scales, targets)
     coding = space_info.coding
     optimum = rsm.optimize_desirability(fits, specs, space, coding=coding)
     weights = ratio.weights(optimum.actual, space_info.fixed["p_T"]) if by_ratio else None
@@ -240,12 +258,21 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                                           shift=ratio.SHIFT_DECADES if by_ratio else None)
     converged = all(tuple(new_space[f]) == tuple(space[f]) for f in space)
     last = iteration + 1 >= rsm_cfg["max_iterations"]
+    breaches = _limit_breaches(space, new_space, rsm_cfg["ratio"]["limits"]) if by_ratio else {}
+    met = "".join(f"; {r} meets its target ({specs[r].target:g}) at every run: d = 1 everywhere"
+                  for r in specs if specs[r].met)
+    if converged:
+        why = "no factor changes: the search has converged"
+    elif breaches:
+        why = "; ".join(breaches.values()) + ": stopped unconverged"
+    elif last:
+        why = f"max_iterations ({rsm_cfg['max_iterations']}) reached before convergence"
+    else:
+        why = "a factor's optimum sits at a bound: next iteration"
     decision = Decision(
-        **solved, final=converged or last, converged=converged, next_space=None if converged else new_space,
-        reasons=reasons, skipped_responses=skipped,
-        reason=("no factor changes: the search has converged" if converged else
-                f"max_iterations ({rsm_cfg['max_iterations']}) reached before convergence" if last else
-                "a factor's optimum sits at a bound: next iteration"),
+        **solved, final=converged or last or bool(breaches), converged=converged,
+        next_space=None if converged or breaches else new_space, reasons=reasons, skipped_responses=skipped,
+        reason=why + met,
         optimum=Optimum.of(optimum, weights), fit={r: {"r2": f.r2, "r2_adj": f.r2_adj} for r, f in fits.items()},
         lowest_pQ_Q=float((table["p_Q"] * table["Q"]).min()), scales=chosen)
     log.info("%s iteration %d: D = %.3f at %s; %s", variant, iteration, optimum.desirability, optimum.actual,

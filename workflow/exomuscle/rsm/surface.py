@@ -347,16 +347,28 @@ class Desirability:
     goal "min": d = 1 at or below `low`, 0 at or above `high`, ((high - y)/(high - low))^s between ("max" mirrors
     it). `low`/`high` default to the observed min/max of the response (Statistica's default); `weight` is the
     exponent of this response in the overall weighted geometric mean.
+
+    `target` (goal "min" only, beyond Statistica) is a value good enough that anything below it is as good: `low`
+    never falls below it, and a response whose every observed value meets it is fully desirable everywhere
+    (`met`, d = 1). Without it, observed ranges make the best run fully desirable however good all the runs
+    are, so a response that keeps improving as a factor moves keeps pulling the optimum to a bound.
     """
     low: float | None = None
     high: float | None = None
     s: float = 1.0
     weight: float = 1.0
     goal: str = "min"
+    target: float | None = None
 
     def resolved(self, observed: np.ndarray) -> "Desirability":
         low = float(np.min(observed)) if self.low is None else float(self.low)
         high = float(np.max(observed)) if self.high is None else float(self.high)
+        if self.target is not None:
+            if self.goal != "min":
+                raise ValueError(f"a desirability target needs goal 'min', got {self.goal!r}")
+            low = max(low, float(self.target))
+            if not high > low:  # every observed value meets the target
+                return replace(self, low=low, high=low)
         if not high > low:
             raise ValueError(f"desirability needs high > low, got low={low}, high={high}")
         if not self.weight > 0 or not self.s > 0:
@@ -365,10 +377,17 @@ class Desirability:
             raise ValueError(f"desirability goal must be 'min' or 'max', got {self.goal!r}")
         return replace(self, low=low, high=high)
 
+    @property
+    def met(self) -> bool:
+        """Resolved on responses that all meet the target: d = 1 everywhere."""
+        return self.target is not None and self.low is not None and self.high == self.low
+
     def __call__(self, y):
         if self.low is None or self.high is None:
             raise ValueError("unresolved desirability: call resolved(observed) first")
         y = np.asarray(y, dtype=float)
+        if self.met:
+            return np.ones_like(y)
         frac = (self.high - y) if self.goal == "min" else (y - self.low)
         return np.clip(frac / (self.high - self.low), 0.0, 1.0) ** self.s
 
