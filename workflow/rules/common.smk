@@ -173,7 +173,11 @@ def rsm_params(variant, parametrisation="weights"):
                                                       for k in responses_of(variant)})
     if parametrisation == "ratio":
         q = r["ratio"]
-        ratio = {"p_T": q["p_T"], "scales": {k: q["scales"][k] for k in responses_of(variant)}}
+        from exomuscle.rsm.ratio import factors_of
+
+        ratio = {"p_T": q["p_T"], "scales": {k: q["scales"][k] for k in responses_of(variant)},
+                 "targets": {k: q["targets"][k] for k in responses_of(variant)},
+                 "limits": {f: q["limits"][f] for f in factors_of(variant)}}
         if variant == vocab.ARM_ONLY:
             ratio = dict(ratio, r_Q=q["r_Q"], levels=q["levels"])
         return {"n_center": r["n_center"], "max_iterations": r["max_iterations"], "desirability": desirability,
