@@ -16,6 +16,7 @@ include: "workflow/rules/ocp.smk"
 include: "workflow/rules/rsm.smk"
 include: "workflow/rules/ga.smk"
 include: "workflow/rules/weights.smk"
+include: "workflow/rules/tasks.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -27,6 +28,7 @@ rule all:
         rsm_outputs(),
         ga_outputs(),
         weights_outputs(),
+        forces_outputs(),
         report_figures(),
         published_outputs(),
     default_target: True
@@ -34,7 +36,7 @@ rule all:
 
 # One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`,
 # `snakemake rsm` (the weight calibration), `snakemake ga` (the NSGA-II search), `snakemake weights` (the
-# weight-selection methods compared).
+# weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -65,3 +67,8 @@ rule ga:
 rule weights:
     input:
         weights_outputs(),
+
+
+rule tasks:
+    input:
+        forces_outputs(),

@@ -105,6 +105,11 @@ rsm:
     targets: {rmse_traj_mm: 0.1, iter: null, rrmse_q_pct: 1.0}
     limits: {r_Q: [-12.0, 2.0], r_Mu: [-20.0, 2.0]}
 
+forces:
+  enabled: true
+  weights: calibration
+  variants: [aom, amm-cr, amm-fo, amm-wen]
+
 report:
   dpi: 120
 

@@ -638,6 +638,30 @@ properties:
               r_Q: {description: Limits of r_Q = log10(p_Q/p_T)., type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-12.0, 2.0]}
               r_Mu: {description: Limits of r_Mu = log10(p_Mu/p_T)., type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-20.0, 2.0]}
 
+  # --- muscle forces during the functional tasks (4.1.3, 4.2.3) ---------------------------------------------
+  forces:
+    description: The muscle forces of every task of `tasks` with each variant, at the weights `weights` names (the study's Tables 4.14-4.16, Figures 4.10-4.14), one job per (task, variant), under results/tasks/<study>/.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Solve the functional tasks as part of the default target.
+        type: boolean
+        default: true
+      weights:
+        description: "Where the weights come from: calibration (the calibration's optimum, results/rsm/<study>/optimal_weights.csv, as the study did), ratio (the optimum of the calibration over weight ratios, rsm.parametrisation must list ratio), study (the study's Table 4.13, ocp.study_weights). Recorded in every solve's stats.json."
+        type: string
+        enum: [calibration, ratio, study]
+        default: calibration
+      variants:
+        description: The variants solved per task (the arm-only model is the torque reference; with weights calibration or ratio, each must be calibrated, i.e. aom or a cost of rsm.step2.costs).
+        type: array
+        items: {type: string, enum: [aom, amm-cr, amm-fo, amm-wen]}
+        uniqueItems: true
+        minItems: 1
+        default: [aom, amm-cr, amm-fo, amm-wen]
+
   # --- report --------------------------------------------------------------------------------------------
   report:
     description: Figures and the Snakemake report.

@@ -1,0 +1,156 @@
+"""The functional-task stage (exomuscle.tasks): co-contraction on hand-computed cases, the muscles' moments against
+the geometry itself, where the weights come from, the tables beside the study's, and one real solve."""
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import MUSCLES_CFG, SOLVER
+from exomuscle.muscles.definition import MUSCLES
+from exomuscle.muscles.geometry import MuscleGeometry
+from exomuscle.tasks import metrics, moments, summary
+from exomuscle.tasks import weights as task_weights
+from exomuscle.tasks.stage import solve_task
+
+
+def moment_table(time, values: dict[str, np.ndarray]) -> pd.DataFrame:
+    m = pd.DataFrame({mu: np.broadcast_to(values.get(mu, 0.0), np.shape(time)).astype(float) for mu in MUSCLES})
+    m.insert(0, "time", time)
+    m["net"] = m[list(MUSCLES)].sum(axis=1)
+    return m
+
+
+# --- co-contraction -------------------------------------------------------------------------------------------
+def test_no_opposing_moment_is_no_cocontraction():
+    m = moment_table(np.linspace(0, 1, 11), {"BIClong": 2.0, "BRA": 1.0})
+    assert metrics.antagonist_share_pct(m) == 0.0
+
+
+def test_antagonist_share_hand_computed():
+    """Flexors 3 N·m against a triceps -1 N·m: the antagonist carries 1 of 4 N·m, 25 %; the same with the roles
+    swapped halfway (an extension phase) is still 25 %, the antagonist being the biceps there."""
+    t = np.linspace(0, 1, 101)
+    assert metrics.antagonist_share_pct(moment_table(t, {"BIClong": 3.0, "TRIlong": -1.0})) == pytest.approx(25.0)
+    flexing = t < 0.5
+    swapped = moment_table(t, {"BIClong": np.where(flexing, 3.0, 1.0), "TRIlong": np.where(flexing, -1.0, -3.0)})
+    assert metrics.antagonist_share_pct(swapped) == pytest.approx(25.0)
+    assert metrics.antagonist_share_pct(moment_table(t, {})) is None
+
+
+def test_triceps_force_while_the_muscles_flex_the_elbow():
+    t = np.linspace(0, 1, 5)  # net moment flexes at the first three samples (0, 0.25, 0.5 s)
+    m = moment_table(t, {"BIClong": [3.0, 3.0, 3.0, 0.0, 0.0], "TRIlong": [-1.0, -1.0, -1.0, -2.0, -2.0]})
+    forces = pd.DataFrame({"time": t, **{mu: 0.0 for mu in MUSCLES}})
+    forces["TRIlong"], forces["TRImed"] = [30.0, 40.0, 0.0, 99.0, 99.0], [0.0, 0.0, 50.0, 0.0, 0.0]
+    out = metrics.triceps_in_flexion(m, forces)
+    assert out["triceps_rms_in_flexion_n"] == pytest.approx(np.sqrt((30**2 + 40**2 + 50**2) / 3))
+    # flexion at 0-0.5 s and, by the trapezoid rule, half of the 0.5-0.75 s interval: 0.625 of 1 s
+    assert out["flexion_time_fraction"] == pytest.approx(0.625)
+
+
+# --- the moments from a solve's tables ---------------------------------------------------------------------------
+def test_acting_control_collocation_and_interval():
+    states = pd.DataFrame({"time": [0.0, 0.1, 0.2, 0.3, 0.4]})
+    at_points = pd.DataFrame({"time": [0.1, 0.2, 0.3, 0.4]})
+    assert moments.acting_control(states, at_points).tolist() == [0, 0, 1, 2, 3]
+    # a Radau interval ends on its last collocation point: the node at 0.2 s is interval 0's
+    intervals = pd.DataFrame({"time": [0.1, 0.3], "time_start": [0.0, 0.2], "time_end": [0.2, 0.4]})
+    assert moments.acting_control(states, intervals).tolist() == [0, 0, 0, 1, 1]
+    assert moments.acting_control(states.assign(time=states["time"] + 1e-12), at_points).tolist() == [0, 0, 1, 2, 3]
+
+
+def test_elbow_moments_are_the_moment_arms_times_the_forces(model, sym):
+    q = np.tile(model.neutral, (3, 1))
+    elbow = model.coordinate_index("elbow_flexion")
+    q[:, elbow] = np.deg2rad([20.0, 60.0, 100.0])
+    states = pd.DataFrame({"time": [0.0, 0.5, 1.0], **dict(zip(model.coordinate_names, q.T))})
+    controls = pd.DataFrame({"time": [0.5, 1.0], **{mu: [10.0 * (k + 1), 20.0 * (k + 1)] for k, mu in enumerate(MUSCLES)}})
+    out = moments.elbow_moments(model, MUSCLES_CFG, states, controls)
+    geometry = MuscleGeometry(sym, MUSCLES_CFG["variant"], MUSCLES_CFG["conditional_switch_deg"])
+    forces = np.array([[10.0 * (k + 1) for k in range(7)], [10.0 * (k + 1) for k in range(7)],
+                       [20.0 * (k + 1) for k in range(7)]])
+    for i in range(3):
+        d = np.asarray(geometry.moment_arms(q[i])).reshape(len(MUSCLES), -1)[:, elbow]
+        np.testing.assert_allclose(out.loc[i, list(MUSCLES)], d * forces[i], rtol=1e-12)
+        assert out.loc[i, "net"] == pytest.approx(float(d @ forces[i]))
+    assert (out[["BIClong", "BICshort", "BRA", "BRD"]] > 0).all().all()  # flexors flex
+    assert (out[["TRIlong", "TRIlat", "TRImed"]] < 0).all().all()        # the triceps extends
+
+
+# --- where the weights come from ----------------------------------------------------------------------------------
+def test_weights_from_the_study_and_from_the_calibration(tmp_path):
+    w, source = task_weights.resolve("study", "amm-cr", {"amm-cr": {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}})
+    assert w == {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9} and "Table 4.13" in source
+    csv = tmp_path / "optimal_weights.csv"
+    pd.DataFrame([{"model": "aom", "cost": None, "p_T": 1e3, "p_Q": 2e-5, "p_Mu": 0.0, "converged": True},
+                  {"model": "amm", "cost": "fo", "p_T": 5e3, "p_Q": 3e-5, "p_Mu": 4e-4, "converged": False}]
+                 ).to_csv(csv, index=False)
+    assert task_weights.resolve("calibration", "aom", optimal_weights_csv=str(csv))[0] == \
+        {"p_T": 1e3, "p_Q": 2e-5, "p_Mu": 0.0}
+    w, source = task_weights.resolve("calibration", "amm-fo", optimal_weights_csv=str(csv))
+    assert w == {"p_T": 5e3, "p_Q": 3e-5, "p_Mu": 4e-4} and "converged: False" in source
+    with pytest.raises(ValueError, match=r"no calibrated weights for amm-wen \(calibrated: aom, amm-fo\)"):
+        task_weights.resolve("calibration", "amm-wen", optimal_weights_csv=str(csv))
+    with pytest.raises(ValueError, match="forces.weights must be one of"):
+        task_weights.resolve("heuristic", "aom")
+
+
+# --- the tables ----------------------------------------------------------------------------------------------------
+def fake_stats(rrms: dict[str, float], status="Solve_Succeeded", share=None):
+    return {"status": status, "success": status == "Solve_Succeeded", "rmse_traj_mm": 0.5, "iter": 20,
+            "rrmse_q_pct": 4.0, "wall_s": 1.0, "rrms_fm_pct": rrms,
+            **({"cocontraction": {"antagonist_share_pct": share}} if share is not None else {})}
+
+
+def test_tables_beside_the_study_and_its_comparisons(tmp_path):
+    low, high = {m: 1.0 for m in MUSCLES}, {m: 9.0 for m in MUSCLES}
+    low["BIClong"], high["BIClong"] = 9.0, 1.0  # BIClong lowest with Fo, as the study found on E.FE
+    stats = {("efe", "amm-cr"): fake_stats(low, share=0.0), ("efe", "amm-fo"): fake_stats(high, share=12.5),
+             ("efe", "aom"): {"status": "Solve_Succeeded", "success": True, "rmse_traj_mm": 0.4, "iter": 5,
+                              "wall_s": 0.3}}
+    paths = {}
+    for (task, variant), s in stats.items():
+        p = tmp_path / f"{task}_{variant}.json"
+        p.write_text(json.dumps({"task": task, "weights": {}, "objective": {}, "n_intervals": 8, **s}))
+        paths[(task, variant)] = str(p)
+    out = {k: str(tmp_path / f"{k}.csv") for k in ("long", "wide", "extremes")}
+    long = summary.write_summary(paths, "demo", out["long"], out["wide"], out["extremes"], str(tmp_path / "c.md"))
+    assert list(long.columns) == summary.LONG_COLUMNS
+    row = long[(long["cost"] == "cr") & (long["quantity"] == "rrms_fm_pct") & (long["muscle"] == "BRD")].iloc[0]
+    assert row["value"] == 1.0 and row["study_value"] == 3.9                   # Table 4.14
+    rmse = long[(long["cost"] == "fo") & (long["quantity"] == "rmse_traj_mm")].iloc[0]
+    assert rmse["study_value"] == 0.77                                       # Table 4.12's OCP column
+    assert long[(long["model"] == "aom") & (long["quantity"] == "rmse_traj_mm")]["study_value"].isna().all()
+    ext = pd.read_csv(out["extremes"]).set_index("muscle")
+    assert ext.loc["BIClong", "ours_lowest"] == "fo" and ext.loc["BIClong", "study_lowest"] == "fo"
+    assert ext.loc["BRA", "ours_lowest"] == "cr" and ext.loc["BRA", "study_highest"] == "fo"
+    wide = pd.read_csv(out["wide"]).set_index(["model", "cost"], drop=False)
+    assert wide.loc[("amm", "cr"), "study_rrms_fm_TRImed_pct"] == 1.1 and wide.loc[("amm", "fo"), "iter"] == 20
+    text = (tmp_path / "c.md").read_text()
+    assert "Crowninshield 0.0 %, Forster 12.5 %" in text and "lowest rRMS_FM with" in text
+
+
+def test_a_failed_solve_is_flagged_in_the_tables(tmp_path):
+    p = tmp_path / "s.json"
+    p.write_text(json.dumps({"task": "es", "weights": {}, "objective": {}, "n_intervals": 8,
+                             **fake_stats({m: 1.0 for m in MUSCLES}, status="Maximum_Iterations_Exceeded")}))
+    long = summary.long_table({("es", "amm-wen"): json.loads(p.read_text())}, "demo")
+    assert not long["success"].any() and set(long["status"]) == {"Maximum_Iterations_Exceeded"}
+    assert "es amm-wen (Maximum_Iterations_Exceeded)" in summary.statements(long, summary.extremes(long))
+
+
+# --- one real solve -------------------------------------------------------------------------------------------------
+def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_files, tmp_path):
+    weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}
+    rec = solve_task(task_files, "efe", "amm-cr", SOLVER, MUSCLES_CFG, "y", 9.81, weights, "the test's", str(tmp_path))
+    assert rec["success"] and rec["weights_source"] == "the test's" and rec["weights"] == weights
+    for name in ("stats.json", "states.csv", "controls.csv", "states.sto", "controls.sto", "elbow_moments.csv"):
+        assert (tmp_path / name).exists(), name
+    co = json.loads((tmp_path / "stats.json").read_text())["cocontraction"]
+    # Crowninshield's cost pays for every newton and nothing asks for an opposing one
+    assert co["antagonist_share_pct"] < 0.5
+    m = pd.read_csv(tmp_path / "elbow_moments.csv")
+    tau = pd.read_csv(task_files["torques"])
+    # the muscles carry the inverse-dynamics elbow torque (rRMSE_Q of a few %), at the collocation points
+    reference = np.interp(m["time"][1:], tau["time"], tau["elbow_flexion"])
+    assert np.sqrt(np.mean((m["net"][1:] - reference) ** 2)) / np.sqrt(np.mean(reference**2)) < 0.1

@@ -1,0 +1,51 @@
+"""What the study compares between costs, and the co-contraction it saw but did not measure.
+
+rRMS_FM (Eq. 4.17) is a response of every solve (stats.json, exomuscle.ocp.study_models). Co-contraction is
+quantified here from the muscles' moments about the elbow (exomuscle.tasks.moments): at each instant the muscles
+whose moment opposes the net muscle moment are the antagonists, and
+
+    antagonist share = ∫ Σ_antagonists |d_k F_k| dt / ∫ Σ_all |d_k F_k| dt · 100 %,
+
+0 when every active muscle pulls the way the joint turns (Crowninshield's cost, which never pays for an
+opposing force), up to 50 % when the opposing moments cancel the agonists'. Beside it, the study's own phrasing:
+the triceps' force (its three heads) while the muscles' elbow torque is a flexion torque, as an RMS over that time.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from exomuscle.muscles.definition import MUSCLES
+
+TRICEPS = ("TRIlong", "TRIlat", "TRImed")
+
+
+def _integral(t: np.ndarray, y: np.ndarray) -> float:
+    return float(np.trapezoid(y, t)) if len(t) > 1 else float(y.sum())
+
+
+def antagonist_share_pct(moments: pd.DataFrame) -> float | None:
+    """The antagonists' share of the total absolute muscle moment over the motion (%); None without moment."""
+    m = moments[list(MUSCLES)].to_numpy()
+    t = moments["time"].to_numpy()
+    net = m.sum(axis=1, keepdims=True)
+    opposing = np.where(np.sign(m) * np.sign(net) < 0, np.abs(m), 0.0).sum(axis=1)
+    total = _integral(t, np.abs(m).sum(axis=1))
+    return None if total <= 0 else 100.0 * _integral(t, opposing) / total
+
+
+def triceps_in_flexion(moments: pd.DataFrame, forces: pd.DataFrame) -> dict:
+    """RMS of the triceps' summed force (N) over the instants where the net muscle moment flexes the elbow, and
+    the fraction of the motion's time that is (forces: the acting force per muscle at the moments' times)."""
+    t = moments["time"].to_numpy()
+    flexion = moments["net"].to_numpy() > 0
+    triceps = forces[list(TRICEPS)].to_numpy().sum(axis=1)
+    rms = float(np.sqrt(np.mean(triceps[flexion] ** 2))) if flexion.any() else None
+    duration = t[-1] - t[0] if len(t) > 1 else 0.0
+    share = _integral(t, flexion.astype(float)) / duration if duration > 0 else float(flexion.mean())
+    return {"triceps_rms_in_flexion_n": rms, "flexion_time_fraction": float(share)}
+
+
+def cocontraction(moments: pd.DataFrame, forces: pd.DataFrame) -> dict:
+    """The co-contraction measures of one solve, as written into its stats.json."""
+    return {"antagonist_share_pct": antagonist_share_pct(moments), **triceps_in_flexion(moments, forces)}

@@ -1,0 +1,43 @@
+"""The functional-task stage: one solve per (task, variant) at the chosen weights, then the study's tables.
+
+Each solve folder results/tasks/<study>/<task>/<variant>/ holds what the OCP stage writes for a solve
+(stats.json, states.csv/.sto, controls.csv/.sto with one column per muscle force in N), the weights' source in
+stats.json, and for the muscle models the muscles' elbow moments (elbow_moments.csv) and their co-contraction
+(stats.json "cocontraction", exomuscle.tasks.metrics).
+"""
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from exomuscle.core.io import write_table_csv
+from exomuscle.core.vocabulary import ARM_ONLY
+from exomuscle.model.definition import Model
+from exomuscle.ocp.results import control_table, state_table, write_solve
+from exomuscle.ocp.study_models import build
+from exomuscle.tasks.metrics import cocontraction
+from exomuscle.tasks.moments import acting_forces, elbow_moments
+
+log = logging.getLogger(__name__)
+
+
+def solve_task(inputs: dict, task: str, variant: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
+               gravity_m_s2: float, weights: dict[str, float], weights_source: str, out_dir: str) -> dict:
+    """Solve one task with one variant at `weights`; a solve that does not converge keeps every output, flagged
+    (success false, IPOPT's status). Returns its stats."""
+    ocp = build(inputs, variant, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2)
+    sol = ocp.solve(weights)
+    extra = {"variant": variant, "weights_source": weights_source}
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    if variant != ARM_ONLY:
+        states, controls = state_table(ocp, sol), control_table(ocp, sol)
+        moments = elbow_moments(Model.from_json(inputs["model"]), muscles_cfg, states, controls)
+        write_table_csv(out / "elbow_moments.csv", moments)
+        extra["cocontraction"] = cocontraction(moments, acting_forces(states, controls))
+    record = write_solve(ocp, sol, out, task, extra)
+    log.info("%s %s at %s: %s, %d iterations, %.2f s, RMSE_traj %.3f mm", task, variant, weights, record["status"],
+             record["iter"], record["wall_s"], record["rmse_traj_mm"])
+    if not record["success"]:
+        log.warning("%s %s did not converge (%s): kept and flagged", task, variant, record["status"])
+    return record

@@ -1,0 +1,8 @@
+"""Rule tasks_figures: the study's Figures 4.10-4.14 and 4.11 for one task."""
+from exomuscle.core.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.tasks.figures import task_figures  # noqa: E402
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params
+task_figures(i.model, i.kinematics, i.torques, dict(zip(p.variants, i.solves)), o.forces, o.wrist, p.report["dpi"])
