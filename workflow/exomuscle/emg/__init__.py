@@ -1,0 +1,1 @@
+"""EMG: linear envelopes of surface EMG, and their timing against estimated muscle forces."""
