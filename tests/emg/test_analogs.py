@@ -7,7 +7,7 @@ from pathlib import Path
 import ezc3d
 import numpy as np
 import pytest
-from exomuscle.emg.envelope import linear_envelope
+from exomuscle.emg.envelope import envelope_table, linear_envelope
 from exomuscle.recordings.analogs import read_analogs
 from exomuscle.recordings.markers import MarkerFileError, read_c3d
 
@@ -88,7 +88,7 @@ def test_box_lift_channels_rates_and_sample_count(box_lift):
     assert box_lift.label_of("Biceps") == "Biceps.EMG4" and box_lift.label_of("Triceps") == "Triceps.EMG5"
     assert box_lift.unit("Biceps") == box_lift.unit("Triceps") == "V"
     assert len(box_lift.labels) == 38
-    n_frames = 580
+    n_frames = read_c3d(BOX_LIFT).time.size  # 580
     assert box_lift.values.shape == (n_frames * int(box_lift.rate_hz / box_lift.point_rate_hz), 38)
     assert box_lift.time[0] == 0.0 and box_lift.time[-1] == pytest.approx((n_frames * 20 - 1) / 2000.0)
 
@@ -96,7 +96,7 @@ def test_box_lift_channels_rates_and_sample_count(box_lift):
 @pytest.mark.shared
 @needs_box_lift
 def test_box_lift_envelopes_peak_at_one(box_lift):
-    frames = np.arange(580) / 100.0
+    frames = read_c3d(BOX_LIFT).time
     for muscle in ("Biceps", "Triceps"):
         emg = box_lift.channel(muscle)
         assert np.std(emg) > 0  # a live channel, not one of the file's all-zero unused sensors
@@ -106,3 +106,13 @@ def test_box_lift_envelopes_peak_at_one(box_lift):
         assert kinematic.values.shape == frames.shape
         assert kinematic.values.max() == pytest.approx(1.0, abs=2e-3)
         assert kinematic.reference == pytest.approx(native.reference)
+
+
+@pytest.mark.shared
+@needs_box_lift
+def test_box_lift_envelope_table_on_the_frames(box_lift):
+    frames = read_c3d(BOX_LIFT).time
+    table, references = envelope_table(box_lift, {"biceps": "Biceps", "triceps": "Triceps.EMG5"}, frames)
+    assert list(table.columns) == ["time", "biceps", "triceps"] and len(table) == frames.size
+    assert set(references) == {"biceps", "triceps"} and all(r > 0 for r in references.values())
+    assert table[["biceps", "triceps"]].max().to_numpy() == pytest.approx([1.0, 1.0], abs=2e-3)

@@ -48,6 +48,8 @@ def test_lag_beyond_the_window_is_flagged():
     t = np.arange(0, 4, DT)
     lag = best_lag(bump(t, 1.5), bump(t, 1.9), DT, max_lag_s=0.2)
     assert lag.at_bound and lag.lag_s == pytest.approx(0.2)
+    with pytest.raises(ValueError, match="constant"):
+        best_lag(bump(t, 1.5), np.ones_like(t), DT)
 
 
 def test_common_times_over_the_overlap():

@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
+import pandas as pd
 from scipy.signal import butter, sosfiltfilt
 
 
@@ -128,6 +129,17 @@ def linear_envelope(x, rate_hz: float, time=None, out_time=None, **settings) -> 
                              f"[{t[0]:g}, {t[-1]:g}] s")
         env, t = np.interp(t_out, t, env), t_out
     return Envelope(time=t, values=env, reference=reference, settings=asdict(cfg))
+
+
+def envelope_table(data, channels: dict[str, str], out_time, **settings) -> tuple[pd.DataFrame, dict[str, float]]:
+    """Envelopes of several channels of one `AnalogData` at out_time (s): a table with `time` and one column
+    per group (channels: group -> channel label or name, e.g. {"biceps": "Biceps.EMG4"}), and each group's
+    normalisation reference in the channel's units. A `reference` setting applies to every channel."""
+    columns, references = {"time": np.asarray(out_time, dtype=float)}, {}
+    for group, channel in channels.items():
+        env = linear_envelope(data.channel(channel), data.rate_hz, time=data.time, out_time=out_time, **settings)
+        columns[group], references[group] = env.values, env.reference
+    return pd.DataFrame(columns), references
 
 
 def normalised(x, reference: float | None = None) -> tuple[np.ndarray, float]:

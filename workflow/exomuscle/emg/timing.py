@@ -104,6 +104,8 @@ def best_lag(first, second, dt_s: float, max_lag_s: float = 0.25) -> Lag:
                          f"3 samples of overlap in {a.size}")
     lags = np.arange(-k_max, k_max + 1)
     r = np.array([_overlap_r(a, b, k) for k in lags])
+    if np.isnan(r).all():
+        raise ValueError("a constant signal has no correlation at any lag")
     i = int(np.nanargmax(r))
     shift = 0.0
     if 0 < i < lags.size - 1 and np.isfinite(r[i - 1 : i + 2]).all():

@@ -54,16 +54,20 @@ class AnalogData:
 
     def label_of(self, name: str) -> str:
         """The full label: `name` itself, or the one label whose part before the first '.' is `name`."""
+        label, problem = self._lookup(name)
+        if problem:
+            raise MarkerFileError(f"{self.source}: {problem}")
+        return label
+
+    def _lookup(self, name: str) -> tuple[str, str | None]:
         if name in self.labels:
-            return name
+            return name, None
         matches = [label for label in self.labels if label.split(".", 1)[0].strip() == name]
         if len(matches) == 1:
-            return matches[0]
+            return matches[0], None
         if matches:
-            raise MarkerFileError(f"{self.source}: analog channel {name!r} is ambiguous: {', '.join(matches)}")
-        raise MarkerFileError(
-            f"{self.source}: no analog channel {name!r}; the file has {', '.join(self.labels)}"
-        )
+            return "", f"analog channel {name!r} is ambiguous: {', '.join(matches)}"
+        return "", f"no analog channel {name!r}; the file has {', '.join(self.labels)}"
 
     def channel(self, name: str) -> np.ndarray:
         """(N,) samples of one channel (a copy)."""
@@ -74,14 +78,11 @@ class AnalogData:
 
     def subset(self, names: Sequence[str]) -> AnalogData:
         """The named channels, in the order given (every missing one listed in the error)."""
-        resolved, problems = [], []
-        for name in names:
-            try:
-                resolved.append(self.label_of(name))
-            except MarkerFileError as err:
-                problems.append(str(err).split(": ", 1)[1])
+        found = [self._lookup(name) for name in names]
+        problems = [problem for _, problem in found if problem]
         if problems:
             raise MarkerFileError(f"{self.source}: {'; '.join(problems)}")
+        resolved = [label for label, _ in found]
         index = [self.labels.index(label) for label in resolved]
         return replace(self, labels=resolved, values=self.values[:, index], units=[self.units[i] for i in index])
 
