@@ -11,6 +11,7 @@ tests/muscles/test_reference.py found on arm26's BRA).
 import numpy as np
 import pytest
 from exomuscle.muscles.definition import MUSCLES, load_parameters, muscle_paths
+from osim_fixtures import calibrated, exported, ours_at_poses  # noqa: F401  (fixtures)
 
 EXACT = 1e-9  # m: same objects, same doubles
 WRAP_LENGTH = 5e-5  # m: OpenSim's WrapCylinder path against our closed-form geodesic (measured 2.3e-5)

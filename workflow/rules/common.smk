@@ -85,7 +85,9 @@ def truth_csv(task):
 
 
 def kinematics_outputs():
-    return [f"{KIN}/summary.csv"] + [f"{KIN}/{t}/torques.sto" for t in TASKS]
+    subjects_used = sorted({task_subject(t) for t in TASKS})
+    return ([f"{KIN}/summary.csv"] + [f"{KIN}/{t}/torques.sto" for t in TASKS]
+            + [f"{KIN}/calibration/{s}/model.osim" for s in subjects_used])
 
 
 def calibration_inputs(wildcards):

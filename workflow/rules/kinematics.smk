@@ -27,6 +27,30 @@ rule calibrate_subject:
         "../scripts/calibrate_subject.py"
 
 
+# The calibrated subject model for OpenSim 4.x (bodies, CustomJoints, markers, the seven muscles of
+# muscles.variant): what users of the field open first, with the solves' .mot/.sto (exomuscle.export).
+rule export_osim:
+    input:
+        model=f"{KIN}/calibration/{{subject}}/model.json",
+        resources=MUSCLE_RESOURCES,
+    output:
+        osim=f"{KIN}/calibration/{{subject}}/model.osim",
+    params:
+        variant=config["muscles"]["variant"],
+        gravity_m_s2=config["dynamics"]["gravity_m_s2"],
+    log:
+        f"logs/{STUDY}/kinematics/export_osim_{{subject}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/kinematics/export_osim_{{subject}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/export_osim.py"
+
+
 rule inverse_kinematics:
     input:
         trial=lambda w: task_trial(w.task)["path"],

@@ -2,8 +2,10 @@
 
 Each solve folder results/tasks/<study>/<task>/<variant>/ holds what the OCP stage writes for a solve
 (stats.json, states.csv/.sto, controls.csv/.sto with one column per muscle force in N), the weights' source in
-stats.json, and for the muscle models the muscles' elbow moments (elbow_moments.csv) and their co-contraction
-(stats.json "cocontraction", exomuscle.tasks.metrics).
+stats.json, and for OpenSim (with the exported model.osim) the motion (motion.mot, degrees) and, for the muscle
+models, the forces acting at the same times (muscle_forces.sto, the muscles' names as columns); and for the muscle
+models the muscles' elbow moments (elbow_moments.csv) and their co-contraction (stats.json "cocontraction",
+exomuscle.tasks.metrics).
 """
 from __future__ import annotations
 
@@ -12,7 +14,9 @@ from pathlib import Path
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.vocabulary import ARM_ONLY
+from exomuscle.export.motion import write_motion, write_muscle_forces
 from exomuscle.model.definition import Model
+from exomuscle.muscles.definition import MUSCLES
 from exomuscle.ocp.results import control_table, state_table, write_solve
 from exomuscle.ocp.study_models import build
 from exomuscle.tasks.metrics import cocontraction
@@ -30,11 +34,18 @@ def solve_task(inputs: dict, task: str, variant: str, solver_cfg: dict, muscles_
     extra = {"variant": variant, "weights_source": weights_source}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    model = Model.from_json(inputs["model"])
+    states = state_table(ocp, sol)
+    write_motion(out / "motion.mot", states["time"], states[model.coordinate_names].to_numpy(), model,
+                 name=f"{task}_{variant}")
     if variant != ARM_ONLY:
-        states, controls = state_table(ocp, sol), control_table(ocp, sol)
-        moments = elbow_moments(Model.from_json(inputs["model"]), muscles_cfg, states, controls)
+        controls = control_table(ocp, sol)
+        forces = acting_forces(states, controls)
+        moments = elbow_moments(model, muscles_cfg, states, controls)
         write_table_csv(out / "elbow_moments.csv", moments)
-        extra["cocontraction"] = cocontraction(moments, acting_forces(states, controls))
+        write_muscle_forces(out / "muscle_forces.sto", forces["time"], forces[list(MUSCLES)].to_numpy(),
+                            name=f"{task}_{variant}_forces")
+        extra["cocontraction"] = cocontraction(moments, forces)
     record = write_solve(ocp, sol, out, task, extra)
     log.info("%s %s at %s: %s, %d iterations, %.2f s, RMSE_traj %.3f mm", task, variant, weights, record["status"],
              record["iter"], record["wall_s"], record["rmse_traj_mm"])

@@ -1,4 +1,5 @@
-"""The exported default model, read back by OpenSim 4.6 once per session, in its own interpreter."""
+"""The exported default model, read back by OpenSim 4.6 once per session, in its own interpreter (fixtures
+imported by the tests that use them: a second conftest.py would shadow the root one's `from conftest import`)."""
 import numpy as np
 import pytest
 from exomuscle.export.agreement import check_poses, ours, pose_request, run_probe
