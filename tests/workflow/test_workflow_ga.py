@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from workflow_copy import copy_workflow, job_counts, snakemake
+from workflow_copy import planned, run_tiny, snakemake
 
 pytestmark = pytest.mark.slow
 TINY = {"study": "tinyga", "tasks": ["efe"], "ocp": {"n_intervals": 8, "points_per_job": 8},
@@ -19,16 +19,12 @@ TINY = {"study": "tinyga", "tasks": ["efe"], "ocp": {"n_intervals": 8, "points_p
 
 
 def _planned(workdir: Path, override: dict) -> dict[str, int]:
-    (workdir / "override.yaml").write_text(yaml.safe_dump(override))
-    return job_counts(snakemake(workdir, "weights", "-n", "--configfile", "tiny.yaml", "override.yaml"))
+    return planned(workdir, "weights", override)
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> Path:
-    work = copy_workflow(tmp_path_factory.mktemp("workflow_ga"))
-    (work / "tiny.yaml").write_text(yaml.safe_dump(TINY))
-    snakemake(work, "weights", "--configfile", "tiny.yaml")
-    return work
+    return run_tiny(tmp_path_factory.mktemp("workflow_ga"), TINY, "weights")
 
 
 def test_the_search_and_its_files(run):

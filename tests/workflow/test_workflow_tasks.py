@@ -5,9 +5,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-import yaml
 from exomuscle.muscles.definition import MUSCLES
-from workflow_copy import copy_workflow, job_counts, snakemake
+from workflow_copy import planned, run_tiny
 
 pytestmark = pytest.mark.slow
 TINY = {"study": "tinytasks", "tasks": ["efe", "es"], "ocp": {"n_intervals": 8},
@@ -15,16 +14,12 @@ TINY = {"study": "tinytasks", "tasks": ["efe", "es"], "ocp": {"n_intervals": 8},
 
 
 def _planned(workdir: Path, override: dict) -> dict[str, int]:
-    (workdir / "override.yaml").write_text(yaml.safe_dump(override))
-    return job_counts(snakemake(workdir, "tasks", "-n", "--configfile", "tiny.yaml", "override.yaml"))
+    return planned(workdir, "tasks", override)
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> Path:
-    work = copy_workflow(tmp_path_factory.mktemp("workflow_tasks"))
-    (work / "tiny.yaml").write_text(yaml.safe_dump(TINY))
-    snakemake(work, "tasks", "--configfile", "tiny.yaml")
-    return work
+    return run_tiny(tmp_path_factory.mktemp("workflow_tasks"), TINY, "tasks")
 
 
 def test_every_task_and_variant_is_solved_and_tabled(run):

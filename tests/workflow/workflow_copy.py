@@ -31,3 +31,21 @@ def job_counts(output: str) -> dict[str, int]:
     stats = re.search(r"Job stats:\n(.*?)\ntotal", output, re.S)
     rows = [line.split() for line in stats.group(1).splitlines()[2:]] if stats else []
     return {r[0]: int(r[1]) for r in rows if len(r) == 2}
+
+
+def planned(workdir: Path, target: str, override: dict, configs: tuple[str, ...] = ("tiny.yaml",)) -> dict[str, int]:
+    """Jobs a dry run of `target` plans (rule -> count) with `override` merged over the config files `configs`."""
+    import yaml
+
+    (workdir / "override.yaml").write_text(yaml.safe_dump(override))
+    return job_counts(snakemake(workdir, target, "-n", "--configfile", *configs, "override.yaml"))
+
+
+def run_tiny(work: Path, config: dict, target: str) -> Path:
+    """A copy of the workflow in `work`, `config` written as tiny.yaml, and `target` run on it."""
+    import yaml
+
+    copy_workflow(work)
+    (work / "tiny.yaml").write_text(yaml.safe_dump(config))
+    snakemake(work, target, "--configfile", "tiny.yaml")
+    return work

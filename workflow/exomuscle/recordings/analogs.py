@@ -12,7 +12,6 @@ writes "<name>.<device channel>", so `channel("Biceps")` finds "Biceps.EMG4".
 """
 from __future__ import annotations
 
-from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -20,9 +19,8 @@ from pathlib import Path
 import ezc3d
 import numpy as np
 
-from exomuscle.recordings.markers import MarkerFileError, _existing
+from exomuscle.recordings.markers import MarkerFileError, _existing, refuse_duplicates, window_mask
 
-_TIME_TOL_S = 1e-9
 
 
 @dataclass
@@ -48,9 +46,7 @@ class AnalogData:
                 f"{self.source}: analog array has shape {self.values.shape}, time {self.time.shape} and "
                 f"{len(self.units)} units; expected values {expected} for {len(self.labels)} channels"
             )
-        duplicated = sorted(name for name, count in Counter(self.labels).items() if count > 1)
-        if duplicated:
-            raise MarkerFileError(f"{self.source}: duplicate analog label(s) {', '.join(duplicated)}")
+        refuse_duplicates(self.source, self.labels, "analog label")
 
     def label_of(self, name: str) -> str:
         """The full label: `name` itself, or the one label whose part before the first '.' is `name`."""
@@ -88,15 +84,7 @@ class AnalogData:
 
     def window(self, t0: float, t1: float) -> AnalogData:
         """Samples with t0 <= t <= t1; a window reaching outside the recording is an error, not a clip."""
-        if not t0 <= t1:
-            raise MarkerFileError(f"{self.source}: window start {t0:g} s is after its end {t1:g} s")
-        first, last = self.time[0], self.time[-1]
-        if t0 < first - _TIME_TOL_S or t1 > last + _TIME_TOL_S:
-            raise MarkerFileError(
-                f"{self.source}: window [{t0:g}, {t1:g}] s reaches outside the analog recording "
-                f"[{first:g}, {last:g}] s"
-            )
-        keep = (self.time >= t0 - _TIME_TOL_S) & (self.time <= t1 + _TIME_TOL_S)
+        keep = window_mask(self.source, self.time, t0, t1, "analog recording")
         return replace(self, time=self.time[keep], values=self.values[keep])
 
 

@@ -24,6 +24,25 @@ UNIT_SCALE = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
 PLAUSIBLE_DISTANCE_M = (0.005, 50.0)
 _TYPICAL_DISTANCE_M = 0.3
 _TIME_TOL_S = 1e-9
+
+
+def refuse_duplicates(source, names: Sequence[str], what: str) -> None:
+    """A file naming two channels alike is ambiguous: an error listing them."""
+    duplicated = sorted(name for name, count in Counter(names).items() if count > 1)
+    if duplicated:
+        raise MarkerFileError(f"{source}: duplicate {what}(s) {', '.join(duplicated)}")
+
+
+def window_mask(source, time: np.ndarray, t0: float, t1: float, what: str) -> np.ndarray:
+    """Samples of `time` with t0 <= t <= t1 (to 1e-9 s); a window reaching outside [time[0], time[-1]] is an
+    error naming the file (`what` the recording is, e.g. "analog recording"), not a clip."""
+    if not t0 <= t1:
+        raise MarkerFileError(f"{source}: window start {t0:g} s is after its end {t1:g} s")
+    first, last = time[0], time[-1]
+    if t0 < first - _TIME_TOL_S or t1 > last + _TIME_TOL_S:
+        raise MarkerFileError(f"{source}: window [{t0:g}, {t1:g}] s reaches outside the {what} "
+                              f"[{first:g}, {last:g}] s")
+    return (time >= t0 - _TIME_TOL_S) & (time <= t1 + _TIME_TOL_S)
 _AXES = "XYZ"
 
 
@@ -55,9 +74,7 @@ class MarkerData:
                 f"{self.source}: marker array has shape {self.xyz.shape} and time {self.time.shape}; "
                 f"expected xyz {expected} for {len(self.names)} markers"
             )
-        duplicated = sorted(name for name, count in Counter(self.names).items() if count > 1)
-        if duplicated:
-            raise MarkerFileError(f"{self.source}: duplicate marker name(s) {', '.join(duplicated)}")
+        refuse_duplicates(self.source, self.names, "marker name")
 
     def marker(self, name: str) -> np.ndarray:
         """(N, 3) trajectory of one marker (a copy, so callers cannot alter the recording)."""
@@ -71,15 +88,7 @@ class MarkerData:
         """Frames with t0 <= t <= t1; a window reaching outside the recording is an error, not a clip."""
         if len(self.time) == 0:
             raise MarkerFileError(f"{self.source}: the recording has no frames")
-        if not t0 <= t1:
-            raise MarkerFileError(f"{self.source}: window start {t0:g} s is after its end {t1:g} s")
-        first, last = self.time[0], self.time[-1]
-        if t0 < first - _TIME_TOL_S or t1 > last + _TIME_TOL_S:
-            raise MarkerFileError(
-                f"{self.source}: window [{t0:g}, {t1:g}] s reaches outside the recording "
-                f"[{first:g}, {last:g}] s"
-            )
-        keep = (self.time >= t0 - _TIME_TOL_S) & (self.time <= t1 + _TIME_TOL_S)
+        keep = window_mask(self.source, self.time, t0, t1, "recording")
         if not keep.any():
             raise MarkerFileError(f"{self.source}: no frame between {t0:g} s and {t1:g} s")
         return replace(self, time=self.time[keep], xyz=self.xyz[keep])
