@@ -14,6 +14,7 @@ from exomuscle.recordings.markers import (
     MarkerData,
     MarkerFileError,
     MarkerGapWarning,
+    c3d_declared_frames,
     fill_gaps,
     read_c3d,
     read_markers,
@@ -208,6 +209,23 @@ def test_corrupt_c3d_is_a_marker_file_error(tmp_path):
         read_c3d(path)
 
 
+def test_a_truncated_c3d_is_refused_with_the_frames_it_holds(tmp_path):
+    """ezc3d reads what it can of a cut file and rewrites its header to match: the header on disk says how many
+    frames there should be."""
+    data = make_data(n_frames=400)
+    path = tmp_path / "whole.c3d"
+    write_c3d(path, ["A", "B", "C"], np.transpose(data.xyz * 1000, (2, 1, 0)), np.zeros((3, 400)))
+    assert c3d_declared_frames(path) == 400 and read_c3d(path).xyz.shape[0] == 400
+    cut = tmp_path / "cut.c3d"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    with pytest.raises(MarkerFileError, match=r"cut\.c3d: holds (\d+) of the 400 frames its header declares"):
+        read_c3d(cut)
+    with pytest.warns(UserWarning, match="keeping the frames present"):
+        kept = read_c3d(cut, allow_truncated=True)
+    assert 100 < kept.xyz.shape[0] < 400
+    np.testing.assert_allclose(kept.xyz, data.xyz[: kept.xyz.shape[0]], atol=1e-5)
+
+
 # --- Vicon CSV -------------------------------------------------------------------------------------
 
 VICON_ROWS = [
@@ -347,6 +365,15 @@ def test_real_static_c3d_is_in_metres(data_root):
     assert not np.isnan(data.xyz).any()
     distance = np.linalg.norm(data.marker("MAN") - data.marker("C7"), axis=1)
     assert 0.1 < np.median(distance) < 0.3
+
+
+@pytest.mark.shared
+def test_real_c3d_cut_to_100_kb_is_refused(data_root, tmp_path):
+    """martin_dynamique.c3d cut to its first 100 kB: ezc3d reads 271 of its 837 frames without a word."""
+    cut = tmp_path / "martin_dynamique_100kB.c3d"
+    cut.write_bytes((data_root / "motion/bioptim_exo_wu_adl/martin_dynamique.c3d").read_bytes()[:100_000])
+    with pytest.raises(MarkerFileError, match="holds 271 of the 837 frames its header declares"):
+        read_markers(cut)
 
 
 @pytest.mark.shared

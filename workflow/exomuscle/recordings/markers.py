@@ -8,6 +8,7 @@ the file (and the line, column or marker) so a bad recording can be found withou
 from __future__ import annotations
 
 import errno
+import struct
 import warnings
 from collections import Counter
 from collections.abc import Sequence
@@ -113,8 +114,30 @@ def read_markers(path: str | Path, *, units: str | None = None) -> MarkerData:
     return reader(path, units=units)
 
 
-def read_c3d(path: str | Path, *, units: str | None = None) -> MarkerData:
-    """Read the POINT data of a C3D; negative residual or an all-zero point means missing."""
+def c3d_declared_frames(path: str | Path) -> int | None:
+    """The number of frames a C3D's own header declares (words 4-5 of its first block: first and last frame),
+    read from the file itself: ezc3d rewrites its header and POINT:FRAMES to the frames it could read, so a
+    truncated file looks complete once parsed. None where the header cannot say (more than 65535 frames)."""
+    with open(path, "rb") as f:
+        header = f.read(512)
+    if len(header) < 512:
+        return None
+    parameter_block = header[0]
+    with open(path, "rb") as f:
+        f.seek(512 * (parameter_block - 1) + 3)
+        processor = f.read(1)
+    order = ">" if processor == bytes([86]) else "<"  # 84 Intel, 85 DEC (little-endian integers), 86 MIPS
+    first, last = struct.unpack(order + "HH", header[6:10])
+    if last == 0xFFFF or last < first:
+        return None
+    return last - first + 1
+
+
+def read_c3d(path: str | Path, *, units: str | None = None, allow_truncated: bool = False) -> MarkerData:
+    """Read the POINT data of a C3D; negative residual or an all-zero point means missing.
+
+    A file holding fewer frames than its header declares (cut short in a copy or a transfer) is an error unless
+    allow_truncated, which warns and keeps the frames present."""
     path = _existing(path)
     try:
         c3d = ezc3d.c3d(str(path))
@@ -122,6 +145,13 @@ def read_c3d(path: str | Path, *, units: str | None = None) -> MarkerData:
         raise MarkerFileError(f"{path}: not a readable C3D file ({exc})") from exc
     point = c3d["parameters"]["POINT"]
     points = c3d["data"]["points"]
+    declared_frames = c3d_declared_frames(path)
+    if declared_frames is not None and points.shape[2] < declared_frames:
+        message = (f"{path}: holds {points.shape[2]} of the {declared_frames} frames its header declares "
+                   f"(truncated or corrupt; the last {declared_frames - points.shape[2]} are missing)")
+        if not allow_truncated:
+            raise MarkerFileError(message)
+        warnings.warn(message + "; keeping the frames present", stacklevel=2)
     names = _c3d_labels(point, points.shape[1], path)
     raw = np.transpose(points[:3], (2, 1, 0)).astype(float)
     residuals = c3d["data"]["meta_points"]["residuals"][0].T
