@@ -166,6 +166,23 @@ def test_table_csv_has_fixed_float_format_and_no_index(tmp_path):
     assert path.read_text().splitlines() == ["trial,rmse_m", "efe,0.3333333333", "es,2e-07"]
 
 
+def test_a_write_that_fails_midway_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch):
+    """A killed job or a full disk must never leave a half-written artifact a rerun would take as complete."""
+    path = tmp_path / "table.csv"
+    write_table_csv(path, pd.DataFrame({"a": [1.0]}))
+    before = path.read_text()
+
+    def full_disk(self, *args, **kwargs):
+        Path.write_bytes(self, b"a\n0.5")  # part of the new content reaches the disk
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Path, "write_text", full_disk)
+    with pytest.raises(OSError, match="No space left"):
+        write_table_csv(path, pd.DataFrame({"a": [0.5, 0.25]}))
+    monkeypatch.undo()
+    assert path.read_text() == before and [p.name for p in tmp_path.iterdir()] == ["table.csv"]
+
+
 @pytest.mark.shared
 def test_real_opensim_ik_mot(data_root):
     path = data_root / "motion/pyomeca_box_lift/inverse_kin.mot"

@@ -7,6 +7,7 @@ lengths), so results can be opened in the OpenSim GUI or loaded with `opensim.Ti
 from __future__ import annotations
 
 import errno
+import os
 import warnings
 from collections.abc import Mapping
 from pathlib import Path
@@ -93,11 +94,23 @@ def write_trc(path: str | Path, data: MarkerData, units: str = "mm") -> None:
     _write_lines(path, lines)
 
 
-def write_table_csv(path: str | Path, df: pd.DataFrame) -> None:
-    """CSV with a fixed float format, so reruns give byte-identical files and clean diffs."""
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Write `text` to a temporary file beside `path`, then rename it over `path`: a job killed mid-write, or a full
+    disk, leaves the old file or none, never a half-written one that a rerun would take as complete."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    df.to_csv(path, index=False, float_format="%.10g")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def write_table_csv(path: str | Path, df: pd.DataFrame) -> None:
+    """CSV with a fixed float format, so reruns give byte-identical files and clean diffs (written atomically)."""
+    write_text_atomic(path, df.to_csv(index=False, float_format="%.10g"))
 
 
 def _write_storage(path: Path, time: np.ndarray, columns: Columns, *, in_degrees: bool, name: str) -> None:
@@ -147,8 +160,7 @@ def _trc_number(value: float) -> str:
 
 
 def _write_lines(path: Path, lines: list[str]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    write_text_atomic(path, "\n".join(lines) + "\n")
 
 
 def _cells(line: str, sep: str | None) -> list[str]:
