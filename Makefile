@@ -26,6 +26,7 @@ $(STAMP): envs/requirements.txt pyproject.toml
 
 reproduce: $(STAMP)
 	$(BIN)/snakemake --profile workflow/profiles/default --cores $(CORES) $(CONFIGFLAG)
+	$(BIN)/python -m exomuscle.core.checksums results > results/checksums.txt
 	mkdir -p $(dir $(REPORT))
 	$(BIN)/snakemake --profile workflow/profiles/default $(CONFIGFLAG) --report $(REPORT)
 

@@ -126,6 +126,7 @@ def test_tables_beside_the_study_and_its_comparisons(tmp_path):
     assert ext.loc["BRA", "ours_lowest"] == "cr" and ext.loc["BRA", "study_highest"] == "fo"
     wide = pd.read_csv(out["wide"]).set_index(["model", "cost"], drop=False)
     assert wide.loc[("amm", "cr"), "study_rrms_fm_TRImed_pct"] == 1.1 and wide.loc[("amm", "fo"), "iter"] == 20
+    assert wide.loc[("amm", "fo"), "wall_s"] == 1.0 and "wall_s" not in set(long["quantity"])
     text = (tmp_path / "c.md").read_text()
     assert "Crowninshield 0.0 %, Forster 12.5 %" in text and "lowest rRMS_FM with" in text
 

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from exomuscle.core.checksums import checksums, differences
 from exomuscle.muscles.definition import MUSCLES
 from workflow_copy import planned, run_tiny
 
@@ -57,3 +58,11 @@ def test_the_weights_choice_reruns_the_solves_only(run):
 def test_a_variant_the_calibration_does_not_calibrate_is_refused(run):
     with pytest.raises(AssertionError, match=r"forces.variants: amm-fo not calibrated"):
         _planned(run, {"forces": {"weights": "calibration"}, "rsm": {"step2": {"costs": ["cr"]}}})
+
+
+def test_a_second_clean_run_gives_the_same_numbers(run, tmp_path_factory):
+    """Determinism: a second run of the same config in a fresh copy (recordings, calibration, identification,
+    inverse dynamics, the solves and their tables) hashes alike, timings aside (exomuscle.core.checksums)."""
+    again = run_tiny(tmp_path_factory.mktemp("workflow_tasks_again"), TINY, "tasks")
+    first, second = checksums(run / "results"), checksums(again / "results")
+    assert len(first) > 40 and differences(first, second) == []

@@ -269,3 +269,40 @@ def weights_comparison_inputs(wildcards):
 
 def weights_outputs():
     return [f"{WEIGHTS_DIR}/comparison.csv"]
+
+
+# --- the muscle forces during the functional tasks (tasks.smk) -------------------------------------------
+TASKS_DIR = f"results/tasks/{STUDY}"
+FORCES = config["forces"]
+
+
+def forces_variants():
+    """forces.variants, each checked against where its weights come from (a clear error naming the keys)."""
+    variants = list(FORCES["variants"])
+    if FORCES["weights"] == "ratio" and "ratio" not in RSM_PARAMETRISATIONS:
+        raise ValueError("forces.weights: ratio needs rsm.parametrisation to list ratio")
+    if FORCES["weights"] in ("calibration", "ratio"):
+        missing = [v for v in variants if v not in RSM_VARIANTS]
+        if missing:
+            raise ValueError(f"forces.variants: {', '.join(missing)} not calibrated (rsm.step2.costs calibrates "
+                             f"{', '.join(RSM_VARIANTS)}); add the cost there or set forces.weights: study")
+    return variants
+
+
+def forces_weights_inputs(wildcards):
+    if FORCES["weights"] == "calibration":
+        return {"optimal_weights": f"{RSM}/optimal_weights.csv"}
+    if FORCES["weights"] == "ratio":
+        return {"ratio_final": f"{RSM}/ratio/{wildcards.variant}/final.json"}
+    return {}
+
+
+def forces_solves(task):
+    return {v: f"{TASKS_DIR}/{task}/{v}" for v in forces_variants()}
+
+
+def forces_outputs():
+    if not FORCES["enabled"]:
+        return []
+    return ([f"{TASKS_DIR}/summary.csv", f"{TASKS_DIR}/comparisons.md"]
+            + expand(f"{FIG}/tasks/{{task}}_elbow_torque_forces.png", task=TASKS))

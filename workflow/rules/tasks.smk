@@ -1,39 +1,7 @@
 # Muscle forces during the functional tasks (4.1.3, 4.2.3): one job per (task, variant) at the weights
 # forces.weights names, then the study's tables (summary) and one figure pair per task, all in one layout.
-TASKS_DIR = f"results/tasks/{STUDY}"
-FORCES = config["forces"]
-
-
-def forces_variants():
-    """forces.variants, each checked against where its weights come from (a clear error naming the keys)."""
-    variants = list(FORCES["variants"])
-    if FORCES["weights"] == "ratio" and "ratio" not in RSM_PARAMETRISATIONS:
-        raise ValueError("forces.weights: ratio needs rsm.parametrisation to list ratio")
-    if FORCES["weights"] in ("calibration", "ratio"):
-        missing = [v for v in variants if v not in RSM_VARIANTS]
-        if missing:
-            raise ValueError(f"forces.variants: {', '.join(missing)} not calibrated (rsm.step2.costs calibrates "
-                             f"{', '.join(RSM_VARIANTS)}); add the cost there or set forces.weights: study")
-    return variants
-
-
-def forces_weights_inputs(wildcards):
-    if FORCES["weights"] == "calibration":
-        return {"optimal_weights": f"{RSM}/optimal_weights.csv"}
-    if FORCES["weights"] == "ratio":
-        return {"ratio_final": f"{RSM}/ratio/{wildcards.variant}/final.json"}
-    return {}
-
-
-def forces_solves(task):
-    return {v: f"{TASKS_DIR}/{task}/{v}" for v in forces_variants()}
-
-
-def forces_outputs():
-    if not FORCES["enabled"]:
-        return []
-    return ([f"{TASKS_DIR}/summary.csv", f"{TASKS_DIR}/comparisons.md"]
-            + expand(f"{FIG}/tasks/{{task}}_elbow_torque_forces.png", task=TASKS))
+# Its functions live in common.smk; the variants are checked against the weights' source only when a job of
+# this stage is planned (input functions), so a calibration-only run never trips on them.
 
 
 rule tasks_solve:
@@ -66,14 +34,14 @@ rule tasks_solve:
 
 rule tasks_summary:
     input:
-        solves=[f"{TASKS_DIR}/{t}/{v}" for t in TASKS for v in forces_variants()],
+        solves=lambda w: [f"{TASKS_DIR}/{t}/{v}" for t in TASKS for v in forces_variants()],
     output:
         summary=f"{TASKS_DIR}/summary.csv",
         wide=f"{TASKS_DIR}/summary_wide.csv",
         extremes=f"{TASKS_DIR}/extremes.csv",
         comparisons=f"{TASKS_DIR}/comparisons.md",
     params:
-        solved=[[t, v] for t in TASKS for v in forces_variants()],
+        solved=lambda w: [[t, v] for t in TASKS for v in forces_variants()],
         study=STUDY,
     log:
         f"logs/{STUDY}/tasks/summary.log",
@@ -98,7 +66,7 @@ rule tasks_figures:
         wrist=report(f"{FIG}/tasks/{{task}}_wrist_path.png", caption="../report/tasks_wrist_path.rst",
                      category="Functional tasks", subcategory="{task}"),
     params:
-        variants=forces_variants(),
+        variants=lambda w: forces_variants(),
         report=config["report"],
     wildcard_constraints:
         task=vocab.wildcard(vocab.TASKS),

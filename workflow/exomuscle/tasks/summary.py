@@ -14,7 +14,7 @@ from exomuscle.muscles.definition import MUSCLES
 from exomuscle.ocp.records import read_stats
 
 LONG_COLUMNS = ["study", "task", "model", "cost", "quantity", "muscle", "value", "study_value", "status", "success"]
-RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct", "wall_s")
+RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")  # timings stay in stats.json and the wide table
 COCONTRACTION = ("antagonist_share_pct", "triceps_rms_in_flexion_n", "flexion_time_fraction")
 EXTREME_COLUMNS = ["task", "muscle", "n_costs", "ours_lowest", "ours_highest", "study_lowest", "study_highest",
                    "same_lowest", "same_highest"]
@@ -58,11 +58,13 @@ def long_table(stats: dict[tuple[str, str], dict], study: str) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=LONG_COLUMNS)
 
 
-def wide_table(long: pd.DataFrame) -> pd.DataFrame:
-    """Shaped like Tables 4.15 and 4.16 side by side: one row per (task, cost), ours beside the study's."""
+def wide_table(long: pd.DataFrame, wall_s: dict[tuple[str, str, str], float] | None = None) -> pd.DataFrame:
+    """Shaped like Tables 4.15 and 4.16 side by side: one row per (task, cost), ours beside the study's, and each
+    solve's wall time (wall_s: (task, model, cost) -> s)."""
     rows = []
     for (task, model, cost), g in long.groupby(["task", "model", "cost"], sort=False):
-        row = {"task": task, "model": model, "cost": cost, "status": g["status"].iloc[0]}
+        row = {"task": task, "model": model, "cost": cost, "status": g["status"].iloc[0],
+               "wall_s": (wall_s or {}).get((task, model, cost))}
         for q in ("rmse_traj_mm", "iter", "rrmse_q_pct"):
             hit = g[g["quantity"] == q]
             row[q] = hit["value"].iloc[0] if len(hit) else None
@@ -120,6 +122,11 @@ def statements(long: pd.DataFrame, ext: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _model_cost(variant: str) -> tuple[str, str]:
+    model, cost = parse_variant(variant)
+    return model, cost or ""
+
+
 def _by_cost(g: pd.DataFrame, column: str) -> str:
     parts = []
     for cost, muscles in g.groupby(column, sort=False)["muscle"]:
@@ -132,8 +139,9 @@ def write_summary(stats_paths: dict[tuple[str, str], str], study: str, out_long:
     stats = {key: read_stats(p) for key, p in stats_paths.items()}
     long = long_table(stats, study)
     ext = extremes(long)
+    wall = {(task, *_model_cost(variant)): s["wall_s"] for (task, variant), s in stats.items()}
     write_table_csv(out_long, long)
-    write_table_csv(out_wide, wide_table(long))
+    write_table_csv(out_wide, wide_table(long, wall))
     write_table_csv(out_extremes, ext)
     Path(out_statements).write_text(statements(long, ext))
     return long
