@@ -142,3 +142,18 @@ ga:
     penalty_fraction: 0.1
     penalty_minimum: 1.0
     hv_reference: null
+
+moco:
+  enabled: false
+  task: efe
+  variant: amm-cr
+  mesh_intervals: 50
+  convergence_tolerance: 1.0e-6
+  constraint_tolerance: 1.0e-6
+  max_iterations: 3000
+  min_control: 0.0
+  gravity: thorax_mean
+  reserves:
+    optimal_force_nm: 100.0
+    coordinates: {elbow_flexion: 1.0}
+  compare: [elbow_flexion, shoulder_flexion, pro_sup]

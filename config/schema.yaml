@@ -838,6 +838,87 @@ properties:
             maxItems: 2
             default: null
 
+  # --- cross-check with OpenSim Moco's MocoInverse (beyond the study) ---------------------------------------
+  moco:
+    description: "OpenSim Moco's MocoInverse on the exported model with the identified kinematics of `task` prescribed, its muscles made ideal force generators (path actuators, tension = control x F_max, so its effort is the sum of (F/F_max)^2), compared with our solve of `variant` on the same motion in results/tasks/<study>/moco_comparison.csv. Target `snakemake moco`."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Put the comparison in the default target (rule all). Off by default; it needs OpenSim 4.6 with Moco, and its answer depends on IPOPT settings it does not own (config/README.md).
+        type: boolean
+        default: false
+      task:
+        $ref: "#/$defs/task"
+        description: The task whose identified motion both solve (it must be one of `tasks`).
+        default: efe
+      variant:
+        description: Our functional-task solve compared (results/tasks/<study>/<task>/<variant>/, solved at the weights forces.weights names); a muscle variant.
+        type: string
+        enum: [amm-cr, amm-fo, amm-wen]
+        default: amm-cr
+      mesh_intervals:
+        description: Number of MocoInverse's mesh intervals over the task (its mesh_interval is the task's duration divided by this); Hermite-Simpson, so 2N+1 time points. 50 as our ocp.n_intervals.
+        type: integer
+        minimum: 2
+        maximum: 1000
+        default: 50
+      convergence_tolerance:
+        description: MocoInverse's convergence tolerance (IPOPT tol; Moco's default 1e-3 stops before the forces have converged).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 1.0e-6
+      constraint_tolerance:
+        description: MocoInverse's constraint tolerance (IPOPT constr_viol_tol, in N·m of the dynamics residual).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0
+        default: 1.0e-6
+      max_iterations:
+        description: IPOPT's iteration cap (null for IPOPT's own, 3000).
+        type: [integer, "null"]
+        minimum: 1
+        default: 3000
+      min_control:
+        description: Lower bound of each muscle's control, a fraction of F_max (0 as our F >= 0; the Millard muscles' own is 0.01).
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+      gravity:
+        description: "Gravity of the model Moco solves, in the thorax frame: upright (-y, as rule export_osim writes it) or thorax_mean (the mean over the task of the gravity our solve sees, which turns with the thorax pose; a fixed model cannot follow its sway)."
+        type: string
+        enum: [upright, thorax_mean]
+        default: thorax_mean
+      reserves:
+        description: A reserve torque actuator (CoordinateActuator) on every coordinate; its control squared enters Moco's effort with weight 1, so a reserve of optimal force R costs as much for a torque R as a muscle at F_max.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          optimal_force_nm:
+            description: Optimal force R (N·m per unit control) of the reserves of every coordinate not named in `coordinates`.
+            type: number
+            exclusiveMinimum: 0
+            default: 100.0
+          coordinates:
+            description: Optimal force (N·m) of the reserve of named coordinates, replacing optimal_force_nm.
+            type: object
+            default: {elbow_flexion: 1.0}
+            additionalProperties:
+              description: Optimal force of this coordinate's reserve (N·m per unit control).
+              type: number
+              exclusiveMinimum: 0
+      compare:
+        description: Coordinates whose muscle and residual torques the comparison reports (elbow_flexion first).
+        type: array
+        items: {type: string}
+        minItems: 1
+        uniqueItems: true
+        default: [elbow_flexion, shoulder_flexion, pro_sup]
+
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:
   desirability:

@@ -136,6 +136,15 @@ def ocp_task_inputs(task):
             "thorax": f"{KIN}/{task}/thorax_pose.csv", "model": f"{KIN}/calibration/{task_subject(task)}/model.json"}
 
 
+MOCO = config["moco"]
+MOCO_DIR = f"results/moco/{STUDY}/{MOCO['task']}"
+
+
+def moco_outputs():
+    """The Moco cross-check's table (workflow/rules/moco.smk); in rule all only with moco.enabled."""
+    return [f"results/tasks/{STUDY}/moco_comparison.csv"]
+
+
 def ocp_build_params():
     """What building an OCP reads of the config, the same for every rule that builds and solves one, as
     `params: **ocp_build_params()` (its scripts pass p.solver, p.muscles, p.lab_up_axis, p.gravity to the
