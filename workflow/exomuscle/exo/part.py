@@ -1,0 +1,134 @@
+"""The device as one part of the optimal control problem (ocp.parts): what the engine needs, nothing more.
+
+The engine evaluates its point functions in SX, where a CasADi rootfinder cannot be called, so the loop enters as
+variables with equality constraints at each collocation point (the sparse option of DESIGN.md; no nested Newton):
+- algebraic blocks q_E, qd_E, qdd_E (the device's coordinates, velocities, accelerations) and two multiplier
+  blocks λ_I, λ_A (n_h each), initial guesses from Newton along the task data (exo.loop);
+- constraints h(q, q_E) = 0, h_u q̇ + h_v q̇_E = 0, h_u q̈ + h_v q̈_E + γ = 0 (so q̇_E = B q̇, q̈_E = B q̈ + Ḃ q̇),
+  h_vᵀ λ_I = ID_e(q_E, q̇_E, q̈_E, g) and h_vᵀ λ_A = S Q_A + Q_springs(q_E);
+- dynamics: required −h_uᵀ λ_I (= Bᵀ ID_e: the device's inertia and weight carried by the user), applied
+  −h_uᵀ λ_A (= Bᵀ (S Q_A + Q_springs): the motors and springs through the constraint Jacobians);
+- a control block Q_A within ± each motor's stall torque, and its torque-speed line |τ| + τ_s |ω| / ω_0 ≤ τ_s as
+  four linear path constraints per motor;
+- a small term p_A ∫ |Q_A|² that makes the over-actuated motor torques unique (the study's Eq. 5.6 has none; set
+  p_A small); the brace wrenches λ_I − λ_A are in the solution.
+Springs (k, q0, F_TGS) are fixed values here; the sizing will make them controls or parameters.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import casadi as ca
+import numpy as np
+
+from exomuscle.exo.loop import Loop
+from exomuscle.exo.motors import MotorSpec, load_catalogue
+from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.ocp.parts import APPLIED, REQUIRED, AlgebraicBlock, ControlBlock, Dynamics, Part, PathConstraint, Term
+
+
+def motor_specs(sdev: SymbolicDevice, catalogue: Mapping[str, MotorSpec] | None = None) -> list[MotorSpec]:
+    catalogue = catalogue or load_catalogue()
+    specs = []
+    for m in sdev.device.motors:
+        if m.catalogue_model is None:
+            raise ValueError(f"motor {m.name} has no catalogue model: the OCP needs its limits")
+        specs.append(catalogue[m.catalogue_model])
+    return specs
+
+
+class _Guess:
+    """Newton along the sampled task, computed once per sample and shared by the blocks' initial guesses."""
+
+    def __init__(self, loop: Loop):
+        self.loop, self._key, self._value = loop, None, None
+
+    def __call__(self, sample, what: str) -> np.ndarray:
+        key = np.asarray(sample["time"]).tobytes()
+        if key != self._key:
+            order = np.argsort(sample["time"], kind="stable")
+            state = self.loop.kinematics(sample["q"][order], sample["qd"][order], sample["qdd"][order])
+            forces = self.loop.device_forces(state, sample["gravity"][order])
+            inverse = np.argsort(order, kind="stable")
+            h_v_T_inv = [np.linalg.inv(self.loop.partition(qu, qv)[2]).T for qu, qv in zip(state.q_u, state.q_v)]
+            values = {"q_E": state.q_v, "qd_E": state.qd_v, "qdd_E": state.qdd_v,
+                      "lambda_I": np.array([M @ f for M, f in zip(h_v_T_inv, forces["ID_e"])]),
+                      "lambda_A": np.array([M @ (a + s) for M, a, s in zip(h_v_T_inv, forces["Q_A"],
+                                                                             forces["Q_springs"])])}
+            self._key, self._value = key, {k: v[inverse] for k, v in values.items()}
+        return self._value[what]
+
+
+def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
+                catalogue: Mapping[str, MotorSpec] | None = None, motor_weight: str = "p_A",
+                velocity_bound: float = 20.0) -> Part:
+    """The device on the user's coordinates (the problem's coordinates must be the user model's, in order)."""
+    device = sdev.device
+    nv, nh = sdev.n_v, sdev.n_h
+    specs = motor_specs(sdev, catalogue)
+    stall = np.array([s.stall_torque for s in specs])
+    slope = stall / np.array([s.no_load_speed for s in specs])
+    S = ca.DM(sdev.motor_selection)
+    motor_rows = [device.joint_index(m.joint) for m in device.motors]
+    k, q0, F = springs if springs is not None else sdev.default_spring_values()
+    guess = _Guess(Loop(sdev))
+    names, eq = tuple(device.coordinate_names), tuple(device.equation_names)
+
+    def block(label, labels, lower, upper, scale=1.0, columns=None):
+        return AlgebraicBlock(label, labels, lower, upper, lambda sample: guess(sample, label), scale=scale,
+                              columns=columns)
+
+    blocks = (block("q_E", names, device.lower, device.upper, columns=tuple(f"exo_{n}" for n in names)),
+              block("qd_E", names, -velocity_bound, velocity_bound, columns=tuple(f"exo_{n}_vel" for n in names)),
+              block("qdd_E", names, -np.inf, np.inf, scale=10.0),
+              block("lambda_I", eq, -np.inf, np.inf, scale=10.0),
+              block("lambda_A", eq, -np.inf, np.inf, scale=10.0))
+    torques = ControlBlock("Q_A", tuple(m.name for m in device.motors), -stall, stall,
+                           lambda sample: np.zeros((len(sample["time"]), len(device.motors))),
+                           columns=tuple(f"{m.name}_motor_torque" for m in device.motors),
+                           sto_columns=tuple(f"{m.name}_motor_moment" for m in device.motors))
+
+    def jacobians(pt):
+        return sdev.loop_jacobians(pt["q"], pt["q_E"])
+
+    def velocity(pt):
+        _, h_u, h_v = jacobians(pt)
+        return h_u @ pt["qd"] + h_v @ pt["qd_E"]
+
+    def acceleration(pt):
+        _, h_u, h_v = jacobians(pt)
+        return h_u @ pt["qdd"] + h_v @ pt["qdd_E"] + sdev.loop_bias(pt["q"], pt["q_E"], pt["qd"], pt["qd_E"])
+
+    def inertial(pt):
+        _, _, h_v = jacobians(pt)
+        return h_v.T @ pt["lambda_I"] - sdev.inverse_dynamics(pt["q_E"], pt["qd_E"], pt["qdd_E"], pt.data("gravity"))
+
+    def actuation(pt):
+        _, _, h_v = jacobians(pt)
+        return h_v.T @ pt["lambda_A"] - (S @ pt["Q_A"] + sdev.spring_forces(pt["q_E"], k, q0, F))
+
+    def torque_speed(pt):
+        tau, omega = pt["Q_A"], ca.vertcat(*[pt["qd_E"][i] for i in motor_rows])
+        return ca.vertcat(tau + slope * omega, tau - slope * omega, -tau + slope * omega, -tau - slope * omega) \
+            - ca.vertcat(stall, stall, stall, stall)
+
+    zeros_h, zeros_v = np.zeros(nh), np.zeros(nv)
+    constraints = (PathConstraint("loop_position", lambda pt: jacobians(pt)[0], zeros_h, zeros_h),
+                   PathConstraint("loop_velocity", velocity, zeros_h, zeros_h),
+                   PathConstraint("loop_acceleration", acceleration, zeros_h, zeros_h),
+                   PathConstraint("brace_inertial", inertial, zeros_v, zeros_v),
+                   PathConstraint("brace_actuation", actuation, zeros_v, zeros_v),
+                   PathConstraint("motor_torque_speed", torque_speed, np.full(4 * len(specs), -np.inf),
+                                  np.zeros(4 * len(specs))))
+    dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_I"]),
+                Dynamics(f"{name}_motors_springs", APPLIED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_A"]))
+    term = Term("A", motor_weight, lambda pt: ca.sumsqr(pt["Q_A"]))
+
+    def motor_responses(sol) -> dict:
+        tau = sol.trajectory.controls_at_points("Q_A")
+        rms = np.sqrt(np.mean(tau**2, axis=1))
+        return {"motor_rms_torque_nm": {m.name: float(r) for m, r in zip(device.motors, rms)},
+                "motor_rms_over_nominal": {m.name: float(r / s.nominal_torque) for m, r, s in zip(device.motors, rms, specs)}}
+
+    return Part(name, algebraic=blocks, controls=(torques,), terms=(term,), dynamics=dynamics,
+                constraints=constraints, responses=(motor_responses,))
