@@ -40,7 +40,8 @@ def planar_landmarks() -> Landmarks:
 
 def planar(single_joint: bool, inertia: dict, alignment=None):
     user = planar_user()
-    device = elbow_only_device(planar_landmarks(), PLANAR_DIMS, alignment, single_joint=single_joint, inertia=inertia)
+    device = elbow_only_device(planar_landmarks(), PLANAR_DIMS, alignment, single_joint=single_joint, inertia=inertia,
+                                reference_q_user=(0.0,))
     sym = SymbolicModel(user)
     sdev = SymbolicDevice(device, sym)
     return user, sym, device, sdev, Loop(sdev)

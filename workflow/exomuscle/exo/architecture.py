@@ -269,11 +269,12 @@ def _brace(name: str, b: _Builder, link: str, point: np.ndarray, segment: str, R
 
 
 def elbow_only_device(lm: Landmarks, dims: dict[str, float], alignment: Alignment | None = None,
-                      single_joint: bool = False, inertia: dict | None = None) -> Device:
+                      single_joint: bool = False, inertia: dict | None = None,
+                      reference_q_user: tuple[float, ...] = ()) -> Device:
     """The elbow module alone with its upper-arm link fixed to the back brace: for a user whose upper arm does
     not move relative to the thorax (the planar elbow-only check). `single_joint`: the elbow motor alone, closed
     by the forearm brace's rotation about the elbow axis only (h = q_v − q_u, the DESIGN sign check), which
-    needs the elbow axis along the segment frame's z."""
+    needs the elbow axis along the segment frame's z. `reference_q_user`: the user's pose `lm` was taken at."""
     alignment = alignment or Alignment()
     b = _Builder([], {ROOT: np.zeros(3)}, {})
     if single_joint:
@@ -296,7 +297,7 @@ def elbow_only_device(lm: Landmarks, dims: dict[str, float], alignment: Alignmen
     if inertia is None:
         inertia = {}
     return Device("elbow_only", tuple(b.joints), inertia, cuts, motors, (TorsionSpring("elbow_spring", "elbow_motor"),),
-                  (), (), {"anchors": _jsonable_anchors(b.anchors)})
+                  (), tuple(map(float, reference_q_user)), {"anchors": _jsonable_anchors(b.anchors)})
 
 
 def _jsonable_anchors(anchors: dict) -> dict:
