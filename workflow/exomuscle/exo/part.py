@@ -40,15 +40,15 @@ def motor_specs(sdev: SymbolicDevice, catalogue: Mapping[str, MotorSpec] | None 
 class _Guess:
     """Newton along the sampled task, computed once per sample and shared by the blocks' initial guesses."""
 
-    def __init__(self, loop: Loop):
-        self.loop, self._key, self._value = loop, None, None
+    def __init__(self, loop: Loop, springs):
+        self.loop, self.springs, self._key, self._value = loop, springs, None, None
 
     def __call__(self, sample, what: str) -> np.ndarray:
         key = np.asarray(sample["time"]).tobytes()
         if key != self._key:
             order = np.argsort(sample["time"], kind="stable")
             state = self.loop.kinematics(sample["q"][order], sample["qd"][order], sample["qdd"][order])
-            forces = self.loop.device_forces(state, sample["gravity"][order])
+            forces = self.loop.device_forces(state, sample["gravity"][order], springs=self.springs)
             inverse = np.argsort(order, kind="stable")
             h_v_T_inv = [np.linalg.inv(self.loop.partition(qu, qv)[2]).T for qu, qv in zip(state.q_u, state.q_v)]
             values = {"q_E": state.q_v, "qd_E": state.qd_v, "qdd_E": state.qdd_v,
@@ -71,7 +71,7 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
     S = ca.DM(sdev.motor_selection)
     motor_rows = [device.joint_index(m.joint) for m in device.motors]
     k, q0, F = springs if springs is not None else sdev.default_spring_values()
-    guess = _Guess(Loop(sdev))
+    guess = _Guess(Loop(sdev), (k, q0, F))
     names, eq = tuple(device.coordinate_names), tuple(device.equation_names)
 
     def block(label, labels, lower, upper, scale=1.0, columns=None):
