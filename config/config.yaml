@@ -55,6 +55,7 @@ ocp:
   n_intervals: 50
   degree: 3
   controls: collocation
+  force_rate_weight: 1.0e-3
   points_per_job: 4
   beta_elbow: 1000.0
   wen:

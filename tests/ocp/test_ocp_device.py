@@ -58,8 +58,9 @@ def muscle_share(arm, ocp, sol) -> float:
 
 def test_the_device_adds_a_block_a_weight_and_a_term(device_solves):
     _, ocp, _ = device_solves
-    assert ocp.weight_names == ("p_T", "p_Q", "p_Mu", "p_D")
-    assert ocp.term_names == ("T", "Q", "Mu", "D")
+    # the point terms in declaration order, then the muscles' force-rate term (its weight has a default)
+    assert ocp.weight_names == ("p_T", "p_Q", "p_Mu", "p_D", "p_dF")
+    assert ocp.term_names == ("T", "Q", "Mu", "D", "dF")
     assert ocp.layout.nu == 12 + 7 + 1
     with pytest.raises(ValueError, match="p_D"):
         ocp.solve(STUDY_CR)  # the device's weight must be given

@@ -51,7 +51,7 @@ def random_point(ocp: OCP, rng):
     x = ocp.initial_guess() * (1 + 0.2 * rng.standard_normal(ocp.nlp_size[0])) + 0.01 * rng.standard_normal(
         ocp.nlp_size[0])
     n = len(ocp.weight_names)
-    p = np.array([7e3, 2e-5, 1e-8 if ocp.problem.info["cost"] != "fo" else 1e-3])[:n] * rng.uniform(0.5, 2, n)
+    p = np.array([7e3, 2e-5, 1e-8 if ocp.problem.info["cost"] != "fo" else 1e-3, 1e-4])[:n] * rng.uniform(0.5, 2, n)
     return x, p, rng.uniform(0.5, 2), rng.standard_normal(ocp.nlp_size[1])
 
 

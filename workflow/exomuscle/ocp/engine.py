@@ -52,13 +52,21 @@ class Transcription:
     compiles the structured point functions to C (cached in `cache_dir`, default $EXOMUSCLE_CACHE or
     ~/.cache/exomuscle). `fix_initial_state`: the first node at the states' initial guess (Radau's quadrature
     never sees t0, so a free first node is untracked: the solver would pick a start velocity that cancels the
-    first intervals' torques; the motion starts where identification says)."""
+    first intervals' torques; the motion starts where identification says). `fix_final_state`: the last node
+    there too. Radau's last collocation point is the final state itself: nothing after it is tracked, so with a
+    free end the solver buys a lower effort at that point (quadrature weight B_d h) with an acceleration there
+    that no motion asks for; it moves the final velocity by B_d h q̈ and the final position by O(h²) only, so
+    the tracking term hardly sees it. On the real-data E.FE, at the study's weights, it took the muscles' elbow
+    torque at t_f to -0.3 N·m (Wen) and 0.0 (Crowninshield) where inverse dynamics gives 2.0, and made most of
+    rRMSE_Q: 13.0 % free, 1.75 % fixed for Crowninshield (benchmarks/force_smoothing.py --sections end). The
+    motion ends where identification says, as it starts."""
 
     n_intervals: int = 50
     degree: int = 3
     controls: str = "collocation"
     ipopt: dict = field(default_factory=dict)
     fix_initial_state: bool = True
+    fix_final_state: bool = True
     expand: bool = True
     derivatives: str = "structured"
     codegen: bool = True
@@ -90,7 +98,7 @@ class OCP:
         channels = {k: np.asarray(v) for k, v in self.sample.items() if k != "time"}
         self.point_functions = PointFunctions(problem, self.layout, {k: v.shape[1] for k, v in channels.items()})
         w = ca.MX.sym("w", self.layout.n_w)
-        p = ca.MX.sym("p", len(problem.terms))
+        p = ca.MX.sym("p", len(problem.objective_terms))
         nlp = Collocation(problem, self.layout, self.grid, self.point_functions, channels, w, p)
         self.collocation = nlp
         opts = {"ipopt": self.ipopt_options(), "print_time": False, "record_time": True}
@@ -113,10 +121,10 @@ class OCP:
         self._warm_solver = None  # created on the first warm start (nlpsol options are fixed at creation)
         self.terms_fn = ca.Function("terms", [w], [nlp.terms])
         self._initial = self.layout.initial_guess(data.at)
-        first = self._initial.matrices["X"][:, 0]
+        first, last = self._initial.matrices["X"][:, 0], self._initial.matrices["X"][:, -1]
         lower, upper = (np.concatenate([getattr(b, k) for b in problem.states]) for k in ("lower", "upper"))
-        fixed = np.clip(first, lower, upper) if tr.fix_initial_state else None
-        self.lbx, self.ubx = self.layout.bounds(fixed)
+        self.lbx, self.ubx = self.layout.bounds(np.clip(first, lower, upper) if tr.fix_initial_state else None,
+                                                np.clip(last, lower, upper) if tr.fix_final_state else None)
         self.build_s = time.perf_counter() - t0
         log.info("OCP %s built: %d variables, %d constraints, %.2f s", problem.name, *self.nlp_size, self.build_s)
 
@@ -127,7 +135,7 @@ class OCP:
 
     @property
     def term_names(self) -> tuple[str, ...]:
-        return tuple(t.name for t in self.problem.terms)
+        return tuple(t.name for t in self.problem.objective_terms)
 
     def ipopt_options(self, warm: bool = False) -> dict:
         """Ours, the composition's, the warm-start ones, then the user's on top."""
@@ -151,7 +159,9 @@ class OCP:
 
     def parameters(self, weights: Mapping[str, float]) -> np.ndarray:
         """The NLP's parameter vector from named weights. A weight the problem has no term for must be 0 (a
-        design table's p_Mu for the arm-only model); a missing one is an error."""
+        design table's p_Mu for the arm-only model); a missing one is an error, unless its term declares a default
+        (Problem.weight_defaults: a rate term's weight from the settings)."""
+        weights = {**self.problem.weight_defaults, **weights}
         missing = [k for k in self.weight_names if k not in weights]
         if missing:
             raise ValueError(f"problem {self.problem.name}: no value for weight(s) {missing}; its weights are "

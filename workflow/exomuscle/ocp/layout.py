@@ -133,14 +133,18 @@ class Layout:
         return traj
 
     # --- bounds and the initial guess ---------------------------------------------------------------------
-    def bounds(self, fixed_initial_state: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """lbx, ubx (NLP units); with `fixed_initial_state` (physical, nx) the first node is fixed there."""
+    def bounds(self, fixed_initial_state: np.ndarray | None = None, fixed_final_state: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """lbx, ubx (NLP units); with `fixed_initial_state` (physical, nx) the first node is fixed there, with
+        `fixed_final_state` the last one."""
         lower = {b.name: b.lower[:, None] for b in self._blocks()}
         upper = {b.name: b.upper[:, None] for b in self._blocks()}
         lbx, ubx = self.pack(self.filled(lower)), self.pack(self.filled(upper))
-        if fixed_initial_state is not None:
-            x0 = fixed_initial_state / (self.scales["X"] if self.scaled else 1.0)
-            lbx[:self.nx] = ubx[:self.nx] = x0
+        scale = self.scales["X"] if self.scaled else 1.0
+        for node, state in ((0, fixed_initial_state), (self.grid.n_intervals, fixed_final_state)):
+            if state is not None:
+                rows = slice(self.offsets["X"] + self.nx * node, self.offsets["X"] + self.nx * (node + 1))
+                lbx[rows] = ubx[rows] = state / scale
         return lbx, ubx
 
     def initial_guess(self, sample) -> Trajectory:

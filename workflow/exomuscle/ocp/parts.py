@@ -5,7 +5,8 @@ A `Problem` is a list of parts, each declaring some of:
   derivative), algebraic variables (at the collocation points) and controls (at every control column), each
   with its labels, bounds, initial guess, scaling and the columns it writes to CSV and .sto;
 - objective terms: (name, weight parameter, integrand at one collocation point), integrated by the quadrature;
-  optionally with the Newton model IPOPT should use for the term's second derivatives;
+  optionally with the Newton model IPOPT should use for the term's second derivatives; and rate terms, which
+  couple neighbouring control samples (a control's rate of change, squared and summed over time);
 - dynamics contributions: generalised forces on the model's coordinates, either *required* by the motion
   (inverse dynamics of the arm, a device's own inertia and gravity projected on the arm) or *applied* to it
   (joint torques, the muscles' Dᵀ F, motor torques through a Jacobian); the engine imposes
@@ -107,6 +108,20 @@ class Term:
 
 
 @dataclass(frozen=True)
+class RateTerm:
+    """weight · Σ_k Σ_i ((u_{i,k+1} − u_{i,k}) / scale_i)² / (t_{k+1} − t_k) over the time-ordered columns of the
+    control block `block` (RadauGrid.control_times), ≈ weight · ∫ |u̇ / scale|² dt. Quadratic in the controls with
+    a constant Hessian that couples neighbouring columns, so the transcription adds it beside the point terms.
+    `default`: the weight's value when a solve is given none (a design table names only the study's weights)."""
+
+    name: str
+    weight: str
+    block: str
+    scale: float | np.ndarray = 1.0
+    default: float = 0.0
+
+
+@dataclass(frozen=True)
 class Dynamics:
     """A generalised force on the problem's coordinates, required by the motion or applied to it."""
 
@@ -138,6 +153,7 @@ class Part:
     algebraic: tuple[AlgebraicBlock, ...] = ()
     controls: tuple[ControlBlock, ...] = ()
     terms: tuple[Term, ...] = ()
+    rate_terms: tuple[RateTerm, ...] = ()
     dynamics: tuple[Dynamics, ...] = ()
     constraints: tuple[PathConstraint, ...] = ()
     responses: tuple[Callable[[Any], dict], ...] = ()
@@ -163,8 +179,14 @@ class Problem:
     def __post_init__(self):
         names = [b.name for b in self.states + self.algebraic + self.controls]
         _unique(names, "block")
-        _unique([t.name for t in self.terms], "term")
-        _unique([t.weight for t in self.terms], "weight")
+        _unique([t.name for t in self.objective_terms], "term")
+        _unique([t.weight for t in self.objective_terms], "weight")
+        controls = {b.name: b for b in self.controls}
+        for t in self.rate_terms:
+            if t.block not in controls:
+                raise ValueError(f"rate term {t.name}: {t.block!r} is not a control block")
+            if np.any(np.broadcast_to(np.asarray(t.scale, float), (controls[t.block].size,)) <= 0):
+                raise ValueError(f"rate term {t.name}: scales must be positive")
         _unique([p.name for p in self.parts], "part")
         for s in self.states:
             if s.derivative not in names:
@@ -196,6 +218,20 @@ class Problem:
         return self._all("terms")
 
     @property
+    def rate_terms(self) -> tuple[RateTerm, ...]:
+        return self._all("rate_terms")
+
+    @property
+    def objective_terms(self) -> tuple[Term | RateTerm, ...]:
+        """Every term of the objective: the point terms, then the rate terms (the NLP's parameter order)."""
+        return self.terms + self.rate_terms
+
+    @property
+    def weight_defaults(self) -> dict[str, float]:
+        """The weights a solve may leave out, with their values (the rate terms')."""
+        return {t.weight: float(t.default) for t in self.rate_terms}
+
+    @property
     def dynamics(self) -> tuple[Dynamics, ...]:
         return self._all("dynamics")
 
@@ -210,7 +246,7 @@ class Problem:
     @property
     def weights(self) -> tuple[str, ...]:
         """The weight parameters, in the order of the NLP's parameter vector."""
-        return tuple(t.weight for t in self.terms)
+        return tuple(t.weight for t in self.objective_terms)
 
     def block(self, name: str) -> Block:
         for b in self.states + self.algebraic + self.controls:

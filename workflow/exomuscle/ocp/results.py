@@ -20,7 +20,7 @@ from exomuscle.ocp.engine import OCP, Solution
 def objective(sol: Solution) -> dict:
     """Each term's integral, weighted, and the total p · terms."""
     terms = sol.terms
-    weighted = {name: sol.weights[t.weight] * terms[name] for name, t in zip(terms, sol.ocp.problem.terms)}
+    weighted = {name: sol.weights[t.weight] * terms[name] for name, t in zip(terms, sol.ocp.problem.objective_terms)}
     return {**terms, "weighted": weighted, "total": float(sum(weighted.values()))}
 
 

@@ -8,7 +8,9 @@ arm-and-muscles model (AMM) with one muscle cost.
 - `joint_torques`: the residual actuators Q_H, their term Q = ∫ Σ β Q_H² (β = `beta_elbow` on the elbow when
   muscles are present, 1 elsewhere), applied to every coordinate;
 - `muscles` (AMM): the seven forces F_M in [0, F_max], the muscle term Mu = ∫ Ω(F) with Ω Crowninshield's,
-  Forster's or Wen's cost (ocp.costs), applied through the moment arms as D(q)ᵀ F.
+  Forster's or Wen's cost (ocp.costs), applied through the moment arms as D(q)ᵀ F; and the force-rate term
+  dF ≈ ∫ Σ (Ḟ/F_max)² dt over neighbouring control samples (parts.RateTerm), weighted by p_dF
+  (`force_rate_weight`, a setting rather than a design weight).
 `prepare_ocp(model, data, settings)` builds the engine on one of them (bioptim's factory, here from the config).
 """
 from __future__ import annotations
@@ -34,9 +36,11 @@ from exomuscle.ocp.parts import (
     NewtonModel,
     Part,
     Problem,
+    RateTerm,
     StateBlock,
     Term,
 )
+from exomuscle.ocp.roughness import roughness
 from exomuscle.ocp.task_data import TaskData
 
 ELBOW = "elbow_flexion"
@@ -52,6 +56,8 @@ WEN_HESSIANS = ("convex", "exact")
 COST_IPOPT = {"wen": {"mu_strategy": "monotone", "mu_init": 1e-3}}
 # The AMM Hessian pays for -Og; the others compile at -O0 (ocp.compile_cache says why).
 COMPILE_LEVELS = {"amm": {"hess": "-Og"}, "aom": {}}
+# A muscle counts as active, for the roughness figure stats.json summarises, above 1 % of its peak force (RMS).
+ACTIVE_RRMS_FM_PCT = 1.0
 
 
 @dataclass
@@ -69,6 +75,7 @@ class OCPSettings(Transcription):
     conditional_switch_deg: float = 2.0
     velocity_bound: float = 20.0     # rad/s
     torque_bound: float = 500.0      # N·m
+    force_rate_weight: float = 1e-3  # p_dF of the force-rate term dF = ∫ Σ (Ḟ/F_max)² dt (s⁻¹), AMM only
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -152,6 +159,7 @@ class StudyModel:
         forces = ControlBlock("F_M", tuple(MUSCLES), 0.0, fmax, lambda smp: np.tile(0.01 * fmax, (len(smp["time"]), 1)),
                               columns=tuple(MUSCLES), sto_columns=tuple(MUSCLES))
         newton = None
+        rate = RateTerm("dF", "p_dF", "F_M", scale=fmax, default=s.force_rate_weight)
         if s.cost == "wen" and s.wen_hessian == "convex":
             # in F only (with wen_torque "control" the curvature in Q_E is left out as well)
             newton = NewtonModel("F_M", lambda pt: wen_convex_hessian(pt["F_M"], pcsa, self._wen_torque(pt),
@@ -159,7 +167,7 @@ class StudyModel:
         term = Term("Mu", "p_Mu", lambda pt: muscle_cost(s.cost, pt["F_M"], fmax, pcsa, self._wen_torque(pt),
                                                          s.wen_epsilon), newton_model=newton)
         applied = Dynamics("muscles", APPLIED, lambda pt: self.geometry.moment_arms(pt["q"]).T @ pt["F_M"])
-        return Part("muscles", controls=(forces,), terms=(term,), dynamics=(applied,),
+        return Part("muscles", controls=(forces,), terms=(term,), rate_terms=(rate,), dynamics=(applied,),
                     responses=(self.muscle_responses,))
 
     def _wen_torque(self, pt):
@@ -193,14 +201,20 @@ class StudyModel:
 
     def muscle_responses(self, sol: Solution) -> dict:
         """rRMSE_Q (%): inverse-dynamics elbow torque against the muscles' Σ d_k F_k, relative to the RMS of the
-        former; rRMS_FM (%): RMS of each muscle force over the motion, relative to its peak force."""
+        former; rRMS_FM (%): RMS of each muscle force over the motion (its control samples), relative to its peak
+        force; the roughness of each force over its control samples and of the muscles' elbow torque over the
+        collocation points (ocp.roughness), and the largest force roughness among the muscles whose rRMS_FM
+        exceeds ACTIVE_RRMS_FM_PCT (None if none does)."""
         tau_muscles, _ = self.muscle_elbow_torque(sol)
         tau_id = sol.ocp.sample["tau"][:, self.elbow]
         F = sol.trajectory.controls["F_M"]
         rrmse_q = 100 * np.sqrt(np.mean((tau_id - tau_muscles) ** 2)) / np.sqrt(np.mean(tau_id**2))
-        return {"rrmse_q_pct": float(rrmse_q),
-                "rrms_fm_pct": {m: float(100 * np.sqrt(np.mean(F[k] ** 2)) / self.fmax[k])
-                                for k, m in enumerate(MUSCLES)}}
+        rrms = {m: float(100 * np.sqrt(np.mean(F[k] ** 2)) / self.fmax[k]) for k, m in enumerate(MUSCLES)}
+        rough = dict(zip(MUSCLES, roughness(F, sol.ocp.grid.control_times).tolist()))
+        active = [rough[m] for m in MUSCLES if rrms[m] > ACTIVE_RRMS_FM_PCT]
+        return {"rrmse_q_pct": float(rrmse_q), "rrms_fm_pct": rrms, "force_roughness": rough,
+                "force_roughness_max_active": max(active) if active else None,
+                "muscle_elbow_torque_roughness": roughness(tau_muscles, sol.ocp.grid.t_points)}
 
 
 def prepare_ocp(model: Model, data: TaskData, settings: OCPSettings) -> OCP:
@@ -218,7 +232,8 @@ def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSet
                        muscle_variant=muscles_cfg["variant"],
                        conditional_switch_deg=muscles_cfg["conditional_switch_deg"],
                        velocity_bound=solver_cfg["bounds"]["velocity_rad_s"],
-                       torque_bound=solver_cfg["bounds"]["torque_nm"], ipopt=dict(solver_cfg["ipopt"]))
+                       torque_bound=solver_cfg["bounds"]["torque_nm"], ipopt=dict(solver_cfg["ipopt"]),
+                       force_rate_weight=solver_cfg.get("force_rate_weight", OCPSettings.force_rate_weight))
 
 
 def build(inputs: dict, variant: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,

@@ -13,6 +13,10 @@ functions also evaluate faster than one big expanded graph (their work vectors s
 C in seconds (compile_cache). `benchmarks/ocp_levers.py --sections derivatives` times both ways. The rows of one interval are, point after point, the collocation
 rows of its states then the point's rows (dynamics residual, then path constraints); the continuity rows follow
 all intervals.
+
+The rate terms (parts.RateTerm) are the one part of the objective that couples neighbouring control columns: each
+is |D w|² with D a constant sparse difference matrix, so its gradient 2 p DᵀD w and its constant Hessian 2 p DᵀD
+are added to the assembled ones as they are, outside the point functions.
 """
 from __future__ import annotations
 
@@ -108,7 +112,9 @@ class Collocation:
         self.quadrature = ca.DM(grid.quadrature[None, :])
         mapped = fns.point.map(self.P, "serial")
         rows, terms = mapped(*self.args(w))
-        self.terms = ca.sum2(terms)
+        # the rate terms: |D w|² with a constant D of the control differences (NLP units in, physical out)
+        self.rate_matrices = [self._rate_matrix(t) for t in problem.rate_terms]
+        self.terms = ca.vertcat(ca.sum2(terms), *[ca.sumsqr(ca.mtimes(D, w)) for D in self.rate_matrices])
         self.f = ca.dot(p, self.terms)
         self.g = self.constraints(w, rows)
         self.lbg, self.ubg = self._row_bounds()
@@ -120,6 +126,20 @@ class Collocation:
 
     def constraints(self, w, point_rows):
         return ca.mtimes(self.lin, w) + ca.mtimes(self.place, ca.vec(point_rows))
+
+    def _rate_matrix(self, term) -> ca.DM:
+        """D with |D w|² = Σ_k Σ_i ((u_{i,k+1} − u_{i,k}) / scale_i)² / Δt_k over the block's control columns."""
+        L, g = self.layout, self.grid
+        block = self.problem.block(term.block)
+        n, rows = block.size, L.rows[block.name]
+        coef = (L.scales["U"][rows] if L.scaled else np.ones(n)) / np.broadcast_to(np.asarray(term.scale, float), (n,))
+        dt = np.diff(g.control_times)
+        k, i = np.divmod(np.arange(dt.size * n), n)
+        col = L.offsets["U"] + L.nu * k + rows.start + i
+        value = coef[i] / np.sqrt(dt[k])
+        rows_d = np.concatenate([k * n + i, k * n + i]).tolist()
+        return ca.DM.triplet(rows_d, np.concatenate([col + L.nu, col]).tolist(),
+                             np.concatenate([value, -value]).tolist(), dt.size * n, self.n_w)
 
     # --- index bookkeeping (numpy, once) --------------------------------------------------------------
     def _point_rows(self) -> np.ndarray:
@@ -201,11 +221,17 @@ class Collocation:
         mapped = {k: f.map(self.P, "serial") for k, f in point_fns.items()}
         sp = {k: f.sparsity_out(f.n_out() - 1) for k, f in point_fns.items()}
         args = self.args(self.w)
-        weighted, grad = mapped["grad"](*args, self.p)
+        n_point = self.fns.n_terms
+        weighted, grad = mapped["grad"](*args, self.p[:n_point])
         cols = self.columns.ravel()
         g = _assemble(ca.vec(grad), cols, np.zeros(cols.size, int), (self.n_w, 1))
-        grad_f = ca.Function("nlp_grad_f", [self.w, self.p], [ca.sum2(weighted), ca.densify(g)], ["x", "p"],
-                             ["f", "grad"])
+        f = ca.sum2(weighted)
+        # the rate terms p_j |D_j w|²: gradient 2 p_j D_jᵀ D_j w, Hessian 2 p_j D_jᵀ D_j (constant)
+        rate_hessians = [2 * ca.mtimes(D.T, D) for D in self.rate_matrices]
+        for j, (D, M) in enumerate(zip(self.rate_matrices, rate_hessians)):
+            f = f + self.p[n_point + j] * ca.sumsqr(ca.mtimes(D, self.w))
+            g = g + self.p[n_point + j] * ca.mtimes(M, self.w)
+        grad_f = ca.Function("nlp_grad_f", [self.w, self.p], [f, ca.densify(g)], ["x", "p"], ["f", "grad"])
         rows, jac = mapped["jac"](*args)
         jr, jc = _triplet(sp["jac"])
         lr, lc = _triplet(self.lin.sparsity())
@@ -217,9 +243,11 @@ class Collocation:
         lam_f = ca.MX.sym("lam_f")
         lam_g = ca.MX.sym("lam_g", self.n_g)
         lam = ca.reshape(lam_g[self.point_rows.ravel().tolist()], self.n_point_rows, self.P)
-        H = mapped["hess"](*args, lam, lam_f * self.p)
+        H = mapped["hess"](*args, lam, lam_f * self.p[:n_point])
         hr, hc = _triplet(sp["hess"])
         H = _assemble(H.nz[:], self.columns[:, hr].ravel(), self.columns[:, hc].ravel(), (self.n_w, self.n_w))
+        for j, M in enumerate(rate_hessians):
+            H = H + lam_f * self.p[n_point + j] * ca.triu(M)
         hess_lag = ca.Function("nlp_hess_l", [self.w, self.p, lam_f, lam_g], [H], ["x", "p", "lam_f", "lam_g"],
                                ["triu_hess_gamma_x_x"])
         return {"grad_f": grad_f, "jac_g": jac_g, "hess_lag": hess_lag}

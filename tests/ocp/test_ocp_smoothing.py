@@ -1,0 +1,99 @@
+"""The transcription's end and the force-rate term: the muscles' torque at t_f, the rate term's value and
+derivatives, and the roughness every AMM solve records."""
+import casadi as ca
+import numpy as np
+import pytest
+from exomuscle.muscles.definition import MUSCLES
+from exomuscle.ocp.results import responses
+from exomuscle.ocp.study_models import OCPSettings, prepare_ocp
+
+STUDY_CR = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}  # Table 4.13
+
+
+def _end_solve(model, efe_data, fix_final_state):
+    ocp = prepare_ocp(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=20, force_rate_weight=0.0,
+                                                   fix_final_state=fix_final_state))
+    sol = ocp.solve(STUDY_CR)
+    arm = ocp.problem.context
+    tau, _ = arm.muscle_elbow_torque(sol)
+    return ocp, sol, tau, ocp.sample["tau"][:, arm.elbow]
+
+
+def test_the_muscles_carry_the_inverse_dynamics_torque_up_to_the_final_state(model, efe_data):
+    """Radau's last collocation point is t_f. With the final state free, the solver bends the acceleration there
+    (it moves only the untracked final velocity) and the muscles' elbow torque at t_f falls away from inverse
+    dynamics; with the final state fixed at the identified one it stays within 3 % of it, as at the other points."""
+    ocp, sol, tau, tau_id = _end_solve(model, efe_data, fix_final_state=False)
+    assert sol.success, sol.status
+    assert abs(tau[-1] - tau_id[-1]) > 0.2 * abs(tau_id[-1])  # the end effect, as it was
+    ocp, sol, tau, tau_id = _end_solve(model, efe_data, fix_final_state=True)
+    assert sol.success, sol.status
+    assert abs(tau[-1] - tau_id[-1]) < 0.03 * abs(tau_id[-1])
+    interior = np.sqrt(np.mean((tau[:-1] - tau_id[:-1]) ** 2)) / np.sqrt(np.mean(tau_id**2))
+    assert abs(tau[-1] - tau_id[-1]) / np.sqrt(np.mean(tau_id**2)) < 3 * interior + 0.01
+    # and the last node is where identification says
+    final = ocp.data.at(np.array([ocp.grid.t_nodes[-1]]))
+    assert sol.trajectory.nodes["q"][:, -1] == pytest.approx(final["q"][0], abs=1e-9)
+    assert sol.trajectory.nodes["qd"][:, -1] == pytest.approx(final["qd"][0], abs=1e-9)
+
+
+@pytest.fixture(scope="module")
+def small_amm(model, efe_data):
+    """A 4-interval Crowninshield problem, on CasADi's VM."""
+    return prepare_ocp(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=4, codegen=False))
+
+
+@pytest.mark.parametrize("controls", ["linear", "alternating"])
+def test_the_force_rate_term_on_hand_computed_forces(small_amm, controls):
+    """F = F_max·c·t gives Σ_k (c Δt_k)²/Δt_k = c² (t_last − t_first) per muscle; F = F_max·a·(−1)^k gives
+    Σ_k (2a)²/Δt_k per muscle."""
+    ocp = small_amm
+    traj = ocp.unpack(ocp.initial_guess())
+    t = ocp.grid.control_times
+    fmax = ocp.problem.context.fmax[:, None]
+    if controls == "linear":
+        c = 0.3
+        traj.controls["F_M"][:] = fmax * c * (t - t[0])[None, :]
+        expected = len(MUSCLES) * c**2 * (t[-1] - t[0])
+    else:
+        a = 0.05
+        traj.controls["F_M"][:] = fmax * a * (-1.0) ** np.arange(t.size)[None, :]
+        expected = len(MUSCLES) * np.sum((2 * a) ** 2 / np.diff(t))
+    assert ocp.term_values(ocp.pack(traj))["dF"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_force_rate_terms_derivatives_match_finite_differences(small_amm, rng):
+    """With only the rate term weighted (p = (0, 0, 0, 1)), the structured f, gradient and Hessian are the rate
+    term's: central differences of its value and of the gradient (exact but for rounding: it is quadratic)."""
+    ocp = small_amm
+    fns = ocp.derivative_fns
+    weights = np.array([0.0, 0.0, 0.0, 1.0])
+    w = ocp.initial_guess() * (1 + 0.2 * rng.standard_normal(ocp.nlp_size[0]))
+    v = np.zeros(ocp.nlp_size[0])
+    u = ocp.layout.offsets["U"]
+    v[u:] = rng.standard_normal(v.size - u)  # the controls (the rate term depends on nothing else)
+    f, grad = (np.asarray(a).ravel() for a in fns["grad_f"](w, weights))
+    assert f[0] == pytest.approx(ocp.term_values(w)["dF"], rel=1e-12)
+    step = 1e-3
+    dF = [ocp.term_values(w + s * v)["dF"] for s in (step, -step)]
+    assert grad @ v == pytest.approx((dF[0] - dF[1]) / (2 * step), rel=1e-7)
+    H = np.asarray(ca.densify(fns["hess_lag"](w, weights, 1.0, np.zeros(ocp.nlp_size[1]))))
+    H = H + np.triu(H, 1).T
+    g = [np.asarray(fns["grad_f"](w + s * v, weights)[1]).ravel() for s in (step, -step)]
+    assert np.abs(H @ v - (g[0] - g[1]) / (2 * step)).max() < 1e-7 * np.abs(H @ v).max()
+    assert np.abs(H @ v).max() > 0
+
+
+def test_every_amm_solve_records_its_roughness(small_amm):
+    """stats.json's responses: each muscle's force roughness, its RMS over F_max, the largest roughness of the
+    muscles above 1 % of F_max, and the muscles' elbow torque's; the rate weight defaults to the setting's."""
+    ocp = small_amm
+    sol = ocp.solve(STUDY_CR)
+    assert sol.weights["p_dF"] == OCPSettings().force_rate_weight
+    r = responses(ocp, sol)
+    assert set(r["force_roughness"]) == set(MUSCLES) == set(r["rrms_fm_pct"])
+    active = [r["force_roughness"][m] for m in MUSCLES if r["rrms_fm_pct"][m] > 1.0]
+    assert active and r["force_roughness_max_active"] == max(active)
+    assert r["muscle_elbow_torque_roughness"] >= 0
+    assert "dF" in r["objective"] and r["objective"]["weighted"]["dF"] == pytest.approx(
+        sol.weights["p_dF"] * r["objective"]["dF"])
