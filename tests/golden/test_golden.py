@@ -2,7 +2,8 @@
 
 The solves run on the shared synthetic E.FE motion (conftest.efe_data) on a 20-interval grid with the
 pipeline's IPOPT settings, at the study's weights (Table 4.13) and a few neighbours, for both models, all
-three costs, both control layouts and both of Wen's x_s torques. Each pins the solver's status and iteration
+three costs, both control layouts and both of Wen's x_s torques, with the default transcription (final state
+fixed, force-rate term at its default weight). Each pins the solver's status and iteration
 count (exactly), the objective terms and the responses (to 1e-6 relative: solver precision on one machine)
 and a few muscle forces (to 1e-3 N). A change that moves any of them changes what the pipeline computes.
 """
@@ -26,7 +27,9 @@ CASES = {
     "amm-cr-interval": ("amm-cr", {"controls": "interval"}, STUDY_WEIGHTS["amm-cr"]),
     "amm-fo": ("amm-fo", {}, STUDY_WEIGHTS["amm-fo"]),
     "amm-wen": ("amm-wen", {}, STUDY_WEIGHTS["amm-wen"]),
-    "amm-wen-control-torque": ("amm-wen", {"wen_torque": "control"}, STUDY_WEIGHTS["amm-wen"]),
+    # Wen's x_s from the residual Q_H,E: with the force-rate term the convex Newton model (F only) stops with
+    # Error_In_Step_Computation after 1186 iterations here; the exact Hessian converges in 82
+    "amm-wen-control-torque": ("amm-wen", {"wen_torque": "control", "wen_hessian": "exact"}, STUDY_WEIGHTS["amm-wen"]),
 }
 EXACT, SOLVER, FORCE = tolerance(), tolerance(rel=1e-6, abs=1e-12), tolerance(abs=1e-3)
 N_INTERVALS = 20
