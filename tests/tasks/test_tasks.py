@@ -144,7 +144,8 @@ def test_a_failed_solve_is_flagged_in_the_tables(tmp_path):
 def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_files, tmp_path):
     weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}
     rec = solve_task(task_files, "efe", "amm-cr", SOLVER, MUSCLES_CFG, "y", 9.81, weights, "the test's", str(tmp_path))
-    assert rec["success"] and rec["weights_source"] == "the test's" and rec["weights"] == weights
+    assert rec["success"] and rec["weights_source"] == "the test's"
+    assert rec["weights"] == {**weights, "p_dF": 1e-3}  # the force-rate term's weight, a setting (ocp.force_rate_weight)
     for name in ("stats.json", "states.csv", "controls.csv", "states.sto", "controls.sto", "elbow_moments.csv",
                  "motion.mot", "muscle_forces.sto"):
         assert (tmp_path / name).exists(), name
