@@ -8,7 +8,9 @@ import pytest
 from conftest import MUSCLES_CFG, SOLVER
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.geometry import MuscleGeometry
-from exomuscle.tasks import metrics, moments, summary
+from exomuscle.muscles.moments import moments_about
+from exomuscle.ocp.results import acting_control
+from exomuscle.tasks import metrics, summary
 from exomuscle.tasks import weights as task_weights
 from exomuscle.tasks.stage import solve_task
 
@@ -52,20 +54,21 @@ def test_triceps_force_while_the_muscles_flex_the_elbow():
 def test_acting_control_collocation_and_interval():
     states = pd.DataFrame({"time": [0.0, 0.1, 0.2, 0.3, 0.4]})
     at_points = pd.DataFrame({"time": [0.1, 0.2, 0.3, 0.4]})
-    assert moments.acting_control(states, at_points).tolist() == [0, 0, 1, 2, 3]
+    assert acting_control(states, at_points).tolist() == [0, 0, 1, 2, 3]
     # a Radau interval ends on its last collocation point: the node at 0.2 s is interval 0's
     intervals = pd.DataFrame({"time": [0.1, 0.3], "time_start": [0.0, 0.2], "time_end": [0.2, 0.4]})
-    assert moments.acting_control(states, intervals).tolist() == [0, 0, 0, 1, 1]
-    assert moments.acting_control(states.assign(time=states["time"] + 1e-12), at_points).tolist() == [0, 0, 1, 2, 3]
+    assert acting_control(states, intervals).tolist() == [0, 0, 0, 1, 1]
+    assert acting_control(states.assign(time=states["time"] + 1e-12), at_points).tolist() == [0, 0, 1, 2, 3]
 
 
-def test_elbow_moments_are_the_moment_arms_times_the_forces(model, sym):
+def test_the_moments_are_the_moment_arms_times_the_forces(model, sym):
     q = np.tile(model.neutral, (3, 1))
     elbow = model.coordinate_index("elbow_flexion")
     q[:, elbow] = np.deg2rad([20.0, 60.0, 100.0])
     states = pd.DataFrame({"time": [0.0, 0.5, 1.0], **dict(zip(model.coordinate_names, q.T))})
-    controls = pd.DataFrame({"time": [0.5, 1.0], **{mu: [10.0 * (k + 1), 20.0 * (k + 1)] for k, mu in enumerate(MUSCLES)}})
-    out = moments.elbow_moments(model, MUSCLES_CFG, states, controls)
+    forces_at_states = pd.DataFrame({"time": [0.0, 0.5, 1.0],
+                                     **{mu: [10.0 * (k + 1), 10.0 * (k + 1), 20.0 * (k + 1)] for k, mu in enumerate(MUSCLES)}})
+    out = moments_about(model, MUSCLES_CFG, states, forces_at_states)
     geometry = MuscleGeometry(sym, MUSCLES_CFG["variant"], MUSCLES_CFG["conditional_switch_deg"])
     forces = np.array([[10.0 * (k + 1) for k in range(7)], [10.0 * (k + 1) for k in range(7)],
                        [20.0 * (k + 1) for k in range(7)]])

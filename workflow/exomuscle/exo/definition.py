@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from exomuscle.core.io import write_text_atomic
 from exomuscle.model.definition import BodyInertia
 
 REVOLUTE, PRISMATIC = "revolute", "prismatic"
@@ -219,7 +220,7 @@ class Device:
     # --- JSON ---------------------------------------------------------------------------------------------
     def to_json(self, path: str | Path) -> None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        Path(path).write_text(json.dumps(asdict(self), indent=1, default=_jsonable))
+        write_text_atomic(path, json.dumps(asdict(self), indent=1, default=_jsonable))
 
     @classmethod
     def from_json(cls, path: str | Path) -> "Device":

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from exomuscle.core.io import write_table_csv
+from exomuscle.core.io import write_table_csv, write_text_atomic
 from exomuscle.ga.search import SearchResult
 
 
@@ -41,7 +41,7 @@ def write_convergence(path: str | Path, result: SearchResult) -> None:
 def write_summary(path: str | Path, result: SearchResult) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(result.summary, indent=1, allow_nan=False, default=_plain) + "\n")
+    write_text_atomic(path, json.dumps(result.summary, indent=1, allow_nan=False, default=_plain) + "\n")
 
 
 def write_outputs(out_dir: str | Path, result: SearchResult) -> dict[str, Path]:

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from exomuscle.core.io import write_table_csv
+from exomuscle.core.io import write_table_csv, write_text_atomic
 from exomuscle.core.resources import resource
 from exomuscle.ga.evaluation import OBJECTIVES, CachedEvaluator, OcpSolver, SerialEvaluator
 from exomuscle.ga.outputs import write_outputs
@@ -86,7 +86,7 @@ def search_weights(inputs: dict, task: str, ga_cfg: dict, build_params: dict, de
     write_outputs(out_dir, result)
     optimum = choose_optimum(result.pareto, result.evaluations, list(settings.bounds), desirability_cfg)
     optimum["verification"] = verify(optimum, args, task, settings.fixed_weights)
-    (Path(out_dir) / "optimum.json").write_text(json.dumps(optimum, indent=1) + "\n")
+    write_text_atomic(Path(out_dir) / "optimum.json", json.dumps(optimum, indent=1) + "\n")
     beside_thesis(result.pareto, list(settings.bounds), Path(out_dir) / "pareto_vs_thesis.csv")
     log.info("search ended (%s) after %d generations, %d solves, %d cache hits, %.0f s; optimum %s: %s",
              result.summary["stop_reason"], result.summary["generations"], result.summary["n_solves"],

@@ -1,7 +1,7 @@
 """The two sides of the Moco comparison on Moco's times, built from the files the stages write.
 
 - ours: a functional-task solve folder (states.csv, controls.csv, stats.json): the forces and Q_H acting at each
-  state time (exomuscle.tasks.moments.acting_control), the muscles' moments from our geometry at our own q, all
+  state time (exomuscle.ocp.results.acting_control), the muscles' moments from our geometry at our own q, all
   interpolated linearly onto Moco's times (our first state time, 0, takes the first control, as the stage does);
 - moco: a MocoResult, whose muscle moments come from OpenSim's computeMomentArm at the prescribed q;
 - the inverse-dynamics torques (torques.csv, cubic splines as the OCP samples them), and the gravity check: how
@@ -19,7 +19,7 @@ from scipy.interpolate import CubicSpline
 from exomuscle.moco.comparison import Side, extra_row, rms
 from exomuscle.moco.inverse import MocoResult
 from exomuscle.muscles.definition import MUSCLES
-from exomuscle.tasks.moments import acting_control
+from exomuscle.ocp.results import acting_control
 
 
 def moco_side(result: MocoResult, coordinates: list[str], muscles=MUSCLES) -> Side:

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from exomuscle.core.io import write_text_atomic
 from exomuscle.core.resources import resource
 
 BODIES = ("thorax", "clavicle", "scapula", "humerus", "ulna", "radius", "hand")
@@ -122,7 +123,7 @@ class Model:
 
     def to_json(self, path: str | Path) -> None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        Path(path).write_text(json.dumps(asdict(self), indent=1))
+        write_text_atomic(path, json.dumps(asdict(self), indent=1))
 
     @classmethod
     def from_json(cls, path: str | Path) -> "Model":

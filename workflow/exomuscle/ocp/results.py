@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from exomuscle.core.io import write_sto, write_table_csv
+from exomuscle.core.io import write_sto, write_table_csv, write_text_atomic
 from exomuscle.ocp.engine import OCP, Solution
 
 
@@ -68,6 +68,21 @@ def control_table(ocp: OCP, sol: Solution) -> pd.DataFrame:
     return pd.DataFrame(columns)
 
 
+def acting_control(states: pd.DataFrame, controls: pd.DataFrame) -> np.ndarray:
+    """Row of `controls` acting at each state time: the collocation point's own (the first node takes the first),
+    or, for controls written with time_start/time_end, the interval's. A Radau interval's last point is its end
+    node, so a node belongs to the interval it ends (a state time at most 1e-9 s past a control's time, CSV
+    rounding, still belongs to it)."""
+    acts_until = controls["time_end" if "time_end" in controls else "time"].to_numpy() + 1e-9
+    return np.clip(np.searchsorted(acts_until, states["time"].to_numpy()), 0, len(controls) - 1)
+
+
+def acting_controls(states: pd.DataFrame, controls: pd.DataFrame, columns: list[str]) -> pd.DataFrame:
+    """time and the named control columns acting at each state time (e.g. the muscle forces, N)."""
+    acting = controls[list(columns)].iloc[acting_control(states, controls)].reset_index(drop=True)
+    return pd.concat([states[["time"]].reset_index(drop=True), acting], axis=1)
+
+
 def write_solve(ocp: OCP, sol: Solution, out_dir: str | Path, task: str, extra: dict | None = None) -> dict:
     """states.csv/.sto, controls.csv/.sto and stats.json of one solve; returns the stats."""
     out = Path(out_dir)
@@ -82,5 +97,5 @@ def write_solve(ocp: OCP, sol: Solution, out_dir: str | Path, task: str, extra: 
                 for c, v in zip(b.sto_columns, traj.controls[b.name])}
     write_sto(out / "controls.sto", ocp.grid.control_times, controls, name="exomuscle_ocp_controls")
     record = stats(ocp, sol, task, extra)
-    (out / "stats.json").write_text(json.dumps(record, indent=1))
+    write_text_atomic(out / "stats.json", json.dumps(record, indent=1))
     return record

@@ -12,7 +12,7 @@ from exomuscle.core.resources import resource
 from exomuscle.model.definition import Model
 from exomuscle.model.symbolic import SymbolicModel
 from exomuscle.muscles.definition import MUSCLES, load_parameters
-from exomuscle.muscles.geometry import MuscleGeometry
+from exomuscle.muscles.moments import moments_about
 from exomuscle.ocp import figures
 from exomuscle.ocp.records import (
     design_weights,
@@ -22,7 +22,7 @@ from exomuscle.ocp.records import (
     response_row,
     write_responses,
 )
-from exomuscle.ocp.results import write_solve
+from exomuscle.ocp.results import acting_controls, write_solve
 from exomuscle.ocp.study_models import build
 
 log = logging.getLogger(__name__)
@@ -92,41 +92,34 @@ def load_stats(batch_dir: str | Path, point_id) -> dict:
     return read_stats(point_dir(batch_dir, point_id) / "stats.json")
 
 
-def study_weights_figures(model_json: str, kinematics_csv: str, torques_csv: str, point_dirs: dict[str, str],
-                          muscles_cfg: dict, out_wrist: str, out_forces: str, dpi: int) -> None:
-    """Figures 4.6 and 4.10 for the solves at the study's weights (point_dirs: variant -> solve folder)."""
+def wrist_positions(model: Model, table: pd.DataFrame) -> pd.DataFrame:
+    """time, x, y, z of the wrist (radiocarpal) centre in the thorax frame (m) along a table of coordinates."""
+    wrist = SymbolicModel(model).point_function("radius", model.joint("radiocarpal").location, "wrist")
+    q = table[model.coordinate_names].to_numpy()
+    xyz = np.asarray(wrist.map(q.shape[0])(q.T)).T
+    return pd.DataFrame({"time": table["time"].to_numpy(), "x": xyz[:, 0], "y": xyz[:, 1], "z": xyz[:, 2]})
+
+
+def solve_figures(model_json: str, kinematics_csv: str, torques_csv: str, solves: dict[str, str], muscles_cfg: dict,
+                  out_wrist: str, out_forces: str, dpi: int) -> None:
+    """The study's Figures 4.6/4.11 (wrist path) and 4.10-4.14 (A: the muscles' elbow torque per cost against
+    inverse dynamics, B-D: the forces over F_max per cost) for solves of one task (solves: variant -> folder with
+    states.csv and controls.csv), in one layout whatever the task. The torque is each state time's q with the force
+    acting there (ocp.results.acting_control)."""
     model = Model.from_json(model_json)
-    sym = SymbolicModel(model)
-    names = model.coordinate_names
-    wrist = sym.point_function("radius", model.joint("radiocarpal").location, "wrist")
-    geometry = MuscleGeometry(sym, muscles_cfg["variant"], muscles_cfg["conditional_switch_deg"])
-    k = model.coordinate_index("elbow_flexion")
-
-    def wrist_table(time, q):
-        xyz = np.asarray(wrist.map(q.shape[0])(q.T)).T
-        return pd.DataFrame({"time": time, "x": xyz[:, 0], "y": xyz[:, 1], "z": xyz[:, 2]})
-
-    kin = pd.read_csv(kinematics_csv)
-    reference = wrist_table(kin["time"].to_numpy(), kin[names].to_numpy())
     paths, torques, forces = {}, {}, {}
-    for variant, folder in point_dirs.items():
+    for variant, folder in solves.items():
         states = pd.read_csv(Path(folder) / "states.csv")
-        q = states[names].to_numpy()
-        paths[variant] = wrist_table(states["time"].to_numpy(), q)
-        if variant == "aom":
-            continue
+        paths[variant] = wrist_positions(model, states)
         controls = pd.read_csv(Path(folder) / "controls.csv")
-        F = controls[list(MUSCLES)].to_numpy()
-        # the control acting at each state time: its interval's, or the collocation point's (the first node: the
-        # first's)
-        acts_until = controls["time_end" if "time_end" in controls else "time"].to_numpy() - 1e-12
-        idx = np.clip(np.searchsorted(acts_until, states["time"].to_numpy()), 0, len(F) - 1)
-        D = np.asarray(geometry.moment_arms.map(q.shape[0])(q.T)).reshape(len(MUSCLES), q.shape[0], len(names))
-        torques[variant] = pd.DataFrame({"time": states["time"], "tau": np.sum(D[:, :, k].T * F[idx], axis=1)})
+        if not set(MUSCLES) <= set(controls.columns):
+            continue
+        moments = moments_about(model, muscles_cfg, states, acting_controls(states, controls, list(MUSCLES)))
+        torques[variant] = pd.DataFrame({"time": moments["time"], "tau": moments["net"]})
         forces[variant] = controls
     id_torque = pd.read_csv(torques_csv)
     fmax = np.array([load_parameters()[m].peak_force for m in MUSCLES])
-    figures.wrist_path(paths, reference, out_wrist, dpi)
+    figures.wrist_path(paths, wrist_positions(model, pd.read_csv(kinematics_csv)), out_wrist, dpi)
     figures.elbow_torque_and_forces(torques, pd.DataFrame({"time": id_torque["time"],
                                                            "tau": id_torque["elbow_flexion"]}), forces, fmax,
                                     out_forces, dpi)

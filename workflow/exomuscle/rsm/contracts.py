@@ -34,6 +34,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from exomuscle.core.io import write_text_atomic
+
 Bounds = tuple[float, float]
 WeightSpace = dict[str, Bounds]
 
@@ -159,7 +161,7 @@ class _Contract:
     def write(self, path: str | Path) -> None:
         data = jsonable(self.to_json())
         type(self).from_json(data, f"{path} (being written)")  # what is written can be read
-        Path(path).write_text(json.dumps(data, indent=1) + "\n")
+        write_text_atomic(path, json.dumps(data, indent=1) + "\n")
 
     @classmethod
     def read(cls, path: str | Path):

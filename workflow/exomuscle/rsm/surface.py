@@ -32,7 +32,7 @@ import statsmodels.api as sm
 import statsmodels.formula.api as smf
 from scipy import optimize, stats
 
-from exomuscle.core.io import write_table_csv
+from exomuscle.core.io import write_table_csv, write_text_atomic
 from exomuscle.rsm.doe import code_to_actual, coded_name
 
 Term = tuple[int, ...]  # () intercept, (i,) linear, (i, i) quadratic, (i, j) interaction (i < j)
@@ -611,5 +611,5 @@ def write_fit(fits: dict, out) -> None:
     write_table_csv(out / "coefficients.csv", coefficients[["response", "term", "estimate", "std_err", "p_value"]])
     write_table_csv(out / "anova.csv", pd.concat([anova(f) for f in models], ignore_index=True))
     write_table_csv(out / "residuals.csv", pd.concat([residual_diagnostics(f) for f in models], ignore_index=True))
-    (out / "fit.json").write_text(json.dumps(fit_summary(fits), indent=1) + "\n")
+    write_text_atomic(out / "fit.json", json.dumps(fit_summary(fits), indent=1) + "\n")
     plot_residuals(models, out / "residuals.png")

@@ -1,7 +1,7 @@
 """What the study compares between costs, and the co-contraction it saw but did not measure.
 
 rRMS_FM (Eq. 4.17) is a response of every solve (stats.json, exomuscle.ocp.study_models). Co-contraction is
-quantified here from the muscles' moments about the elbow (exomuscle.tasks.moments): at each instant the muscles
+quantified here from the muscles' moments about the elbow (exomuscle.muscles.moments): at each instant the muscles
 whose moment opposes the net muscle moment are the antagonists, and
 
     antagonist share = ∫ Σ_antagonists |d_k F_k| dt / ∫ Σ_all |d_k F_k| dt · 100 %,

@@ -17,10 +17,10 @@ from exomuscle.core.vocabulary import ARM_ONLY
 from exomuscle.export.motion import write_motion, write_muscle_forces
 from exomuscle.model.definition import Model
 from exomuscle.muscles.definition import MUSCLES
-from exomuscle.ocp.results import control_table, state_table, write_solve
+from exomuscle.muscles.moments import moments_about
+from exomuscle.ocp.results import acting_controls, control_table, state_table, write_solve
 from exomuscle.ocp.study_models import build
 from exomuscle.tasks.metrics import cocontraction
-from exomuscle.tasks.moments import acting_forces, elbow_moments
 
 log = logging.getLogger(__name__)
 
@@ -40,8 +40,8 @@ def solve_task(inputs: dict, task: str, variant: str, solver_cfg: dict, muscles_
                  name=f"{task}_{variant}")
     if variant != ARM_ONLY:
         controls = control_table(ocp, sol)
-        forces = acting_forces(states, controls)
-        moments = elbow_moments(model, muscles_cfg, states, controls)
+        forces = acting_controls(states, controls, list(MUSCLES))
+        moments = moments_about(model, muscles_cfg, states, forces)
         write_table_csv(out / "elbow_moments.csv", moments)
         write_muscle_forces(out / "muscle_forces.sto", forces["time"], forces[list(MUSCLES)].to_numpy(),
                             name=f"{task}_{variant}_forces")
