@@ -17,6 +17,7 @@ include: "workflow/rules/rsm.smk"
 include: "workflow/rules/ga.smk"
 include: "workflow/rules/weights.smk"
 include: "workflow/rules/tasks.smk"
+include: "workflow/rules/emg.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -29,6 +30,7 @@ rule all:
         ga_outputs(),
         weights_outputs(),
         forces_outputs(),
+        emg_outputs(),
         report_figures(),
         published_outputs(),
     default_target: True
@@ -36,7 +38,8 @@ rule all:
 
 # One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`,
 # `snakemake rsm` (the weight calibration), `snakemake ga` (the NSGA-II search), `snakemake weights` (the
-# weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks).
+# weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks), `snakemake
+# emg` (the box lift's muscle forces against its EMG, whatever emg.enabled says).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -72,3 +75,8 @@ rule weights:
 rule tasks:
     input:
         forces_outputs(),
+
+
+rule emg:
+    input:
+        emg_target,

@@ -110,6 +110,30 @@ forces:
   weights: calibration
   variants: [aom, amm-cr, amm-fo, amm-wen]
 
+emg:
+  enabled: false            # the default study has no EMG; config/public_data.yaml enables it
+  recording:
+    subject: Daphnee
+    file: motion/pyomeca_box_lift/markers_analogs.c3d
+    window_s: [1.56, 4.05]
+  channels: {biceps: Biceps, triceps: Triceps}
+  envelope:
+    band_low_hz: 20.0
+    band_high_hz: 450.0
+    band_order: 4
+    lowpass_hz: 6.0
+    lowpass_order: 4
+    nyquist_fraction: 0.95
+    reference: null
+  onoff: {threshold: 0.5, min_duration_s: 0.05, min_gap_s: 0.05}
+  cocontraction_threshold: 0.2
+  silent_fraction: 0.01
+  max_lag_s: 0.3
+  hand_loads_kg: [0.0, 1.5, 3.0, 6.0]
+  grip_markers: [INDEX, LASTC]
+  costs: [cr, fo, wen]
+  weights: forces
+
 report:
   dpi: 120
 

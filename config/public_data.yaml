@@ -53,6 +53,16 @@ recordings:
           ADLinfo: male, 29 y, 1.67 m, 68 kg, right-handed, upper arm 315 mm, forearm 250 mm. Cluster markers;
           the anatomical landmarks exist in the static trial only. Thorax frame from STRN and the laboratory
           axes (see resources/markersets/adl_freitas.yaml). No ulna cluster, so no SARA.
+      Daphnee:
+        # The box lift with EMG (motion/pyomeca_box_lift, emg below): no static trial and no anthropometrics.
+        sex: female
+        mass_kg: 62.0
+        height_m: 1.63
+        markerset: pyomeca_box_lift
+        static: {file: motion/pyomeca_box_lift/markers_analogs.c3d, window_s: [0.0, 0.3]}
+        note: >-
+          No static trial and no anthropometrics; the rest window before the reach (arm hanging, every marker seen
+          and within 2 mm of its mean) stands in; a 50th-percentile adult female is assumed.
     tasks:
       efe:
         subject: martin
@@ -84,3 +94,21 @@ kinematics:
     glenohumeral_centre: model   # no subject has a usable functional trial (see the subjects' notes)
     elbow_axis: model
     relocate_markers: true
+
+# Beyond the study: the box lift's muscle forces against its biceps and triceps EMG (config/README.md, `emg`,
+# says why each value).
+emg:
+  enabled: true
+  recording:
+    subject: Daphnee
+    file: motion/pyomeca_box_lift/markers_analogs.c3d
+    window_s: [1.56, 4.05]      # box drawn in, lifted, pushed onto the higher shelf, released
+  channels: {biceps: Biceps, triceps: Triceps}   # Biceps.EMG4, Triceps.EMG5 (V, 2000 Hz)
+  envelope: {band_low_hz: 20.0, band_high_hz: 450.0, lowpass_hz: 6.0}
+  onoff: {threshold: 0.5, min_duration_s: 0.05, min_gap_s: 0.05}
+  cocontraction_threshold: 0.2
+  max_lag_s: 0.3
+  hand_loads_kg: [0.0, 1.5, 3.0, 6.0]   # bare arm; half of a 6-kg box shared by both hands is 3 kg
+  grip_markers: [INDEX, LASTC]
+  costs: [cr, fo, wen]
+  weights: forces               # forces.weights: the calibration's optimum

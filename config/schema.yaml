@@ -662,6 +662,110 @@ properties:
         minItems: 1
         default: [aom, amm-cr, amm-fo, amm-wen]
 
+  # --- muscle forces against EMG (beyond the study) -------------------------------------------------------
+  emg:
+    description: "Beyond the study: the muscle forces of a recording with surface EMG (the box lift) solved with each cost at several hand loads and compared with the biceps and triceps envelopes, under results/tasks/<study>/emg/ (comparison.csv, cocontraction.csv, comparison.md) and results/figures/<study>/emg/ (one figure per cost). Needs recordings.source: files and the recording's subject in recordings.files.subjects."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Run the EMG comparison as part of the default target (`snakemake emg` runs it either way).
+        type: boolean
+        default: false
+      recording:
+        description: The recording with markers and EMG (one C3D), and the part of it solved.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          subject:
+            description: Who performed it, a key of recordings.files.subjects (calibrated by rule calibrate_subject).
+            type: string
+            pattern: ^[A-Za-z0-9_-]+$
+            default: Daphnee
+          file:
+            description: Path of the C3D (markers and analog channels), relative to data_root.
+            type: string
+            minLength: 1
+            default: motion/pyomeca_box_lift/markers_analogs.c3d
+          window_s:
+            $ref: "#/$defs/window"
+            description: "Part of the recording identified and solved, [t0, t1] in seconds (the box lift's handling, the window of the data authors' own IK: box drawn in, lifted, pushed onto the higher shelf, released)."
+            default: [1.56, 4.05]
+      channels:
+        description: "The EMG channel of each muscle group (its ANALOG label or the name before the '.': Biceps finds Biceps.EMG4); the groups are fixed, biceps = BIClong + BICshort, triceps = TRIlong + TRIlat + TRImed."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          biceps: {description: EMG channel of the biceps., type: string, minLength: 1, default: Biceps}
+          triceps: {description: EMG channel of the triceps., type: string, minLength: 1, default: Triceps}
+      envelope:
+        description: The linear envelope (exomuscle.emg.envelope, whose docstring gives the sources of the defaults), computed over the whole recording and sampled at the identified kinematics' times.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          band_low_hz: {description: "Band-pass lower edge in Hz (movement artefact below; SENIAM, De Luca 2010).", type: number, exclusiveMinimum: 0, default: 20.0}
+          band_high_hz: {description: "Band-pass upper edge in Hz, clipped to nyquist_fraction of the EMG's Nyquist frequency.", type: number, exclusiveMinimum: 0, default: 450.0}
+          band_order: {description: Butterworth order of the band-pass (applied forward and backward)., type: integer, minimum: 1, maximum: 8, default: 4}
+          lowpass_hz: {description: "Low-pass cut-off of the rectified EMG in Hz (Winter's linear envelope, 3-10 Hz).", type: number, exclusiveMinimum: 0, default: 6.0}
+          lowpass_order: {description: Butterworth order of the low-pass (applied forward and backward)., type: integer, minimum: 1, maximum: 8, default: 4}
+          nyquist_fraction: {description: The band-pass upper edge may not exceed this fraction of the Nyquist frequency., type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95}
+          reference: {description: "Normalise by this value in the channel's units (e.g. an MVC envelope peak in V); null: by the envelope's peak over the recording.", type: [number, "null"], exclusiveMinimum: 0, default: null}
+      onoff:
+        description: "Bursts for onset and offset times (exomuscle.emg.timing.OnOffSettings): a signal is on above threshold x its range over the window."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          threshold: {description: "Fraction of the signal's range above its minimum (0.5: the half-level crossing, unbiased for a zero-lag envelope of a step).", type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
+          min_duration_s: {description: Shorter bursts are spikes and are rejected (s)., type: number, minimum: 0, default: 0.05}
+          min_gap_s: {description: Shorter dips inside a burst are bridged (s)., type: number, minimum: 0, default: 0.05}
+      cocontraction_threshold:
+        description: "Co-contraction: both groups above this fraction of their own range at once. Below the onset threshold, where antagonist co-activation sits (at half the range it would be invisible below half the antagonist's peak)."
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.2
+      silent_fraction:
+        description: "A group whose summed force never exceeds this fraction of its summed peak isometric force is silent: no timing is computed from its solver noise, and the ranking counts it as r = 0."
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.01
+      max_lag_s:
+        description: "Largest lag (s) searched by the cross-correlation, either way: covers the electromechanical delay (30-100 ms) with margin and stays well below a burst's length (about 0.9 s here), so the search cannot slide onto the other group's burst."
+        type: number
+        exclusiveMinimum: 0
+        default: 0.3
+      hand_loads_kg:
+        description: "Point masses (kg) held at the grip point, one inverse dynamics and one solve per cost each; 0 is the bare arm. The box's mass is not recorded (config/README.md says why these values)."
+        type: array
+        items: {type: number, minimum: 0, maximum: 30}
+        minItems: 1
+        uniqueItems: true
+        default: [0.0, 1.5, 3.0, 6.0]
+      grip_markers:
+        description: Hand markers whose mean is the grip point where the load sits (empty list - the hand's centre of mass); each must be on the hand in the subject's marker set.
+        type: array
+        items: {type: string, minLength: 1}
+        uniqueItems: true
+        default: [INDEX, LASTC]
+      costs:
+        description: The muscle costs solved (the arm-and-muscles model with each).
+        type: array
+        items: {type: string, enum: [cr, fo, wen]}
+        minItems: 1
+        uniqueItems: true
+        default: [cr, fo, wen]
+      weights:
+        description: "Where the solves' weights come from: forces (whatever forces.weights says, the default), or calibration, ratio, study as in forces.weights."
+        type: string
+        enum: [forces, calibration, ratio, study]
+        default: forces
+
   # --- report --------------------------------------------------------------------------------------------
   report:
     description: Figures and the Snakemake report.

@@ -346,6 +346,30 @@ def test_files_study_cross_references(config, schema):
     ]
 
 
+def test_emg_cross_checks(config, schema):
+    config["emg"]["enabled"] = True
+    assert problems(config, schema) == ["emg.enabled: the EMG comparison needs recordings.source: files (real "
+                                        "recordings)"]
+    study = minimal_files_study(config)
+    study["emg"].update(enabled=True, costs=["cr", "wen"])
+    study["rsm"]["step2"]["costs"] = ["cr"]
+    study["emg"]["recording"]["window_s"] = [4.0, 1.5]
+    study["emg"]["envelope"]["band_low_hz"] = 500.0
+    assert problems(study, schema) == [
+        "emg.costs: wen not calibrated (rsm.step2.costs calibrates cr); add the cost there or set emg.weights: study",
+        "emg.envelope.band_low_hz: 500.0 Hz must be below band_high_hz (450.0 Hz)",
+        "emg.recording.subject: 'Daphnee' is not a subject of recordings.files.subjects (defined: SLT_RD)",
+        "emg.recording.window_s: end 1.5 s must be after start 4.0 s",
+    ]
+    study = minimal_files_study(config)
+    study["recordings"]["files"]["subjects"]["Daphnee"] = study["recordings"]["files"]["subjects"]["SLT_RD"]
+    study["emg"].update(enabled=True, weights="ratio")
+    study["rsm"]["parametrisation"] = ["weights"]
+    assert problems(study, schema) == ["emg.weights: ratio weights need rsm.parametrisation to list ratio"]
+    study["emg"]["weights"] = "study"
+    validate(study, schema)
+
+
 def test_ratio_search_space_and_levels(config, schema):
     config["rsm"]["ratio"]["r_Q"] = [-4.0, -8.0]
     config["rsm"]["ratio"]["levels"] = 6

@@ -5,6 +5,7 @@ from pathlib import Path
 from exomuscle.core import layout as study
 from exomuscle.core.designs import DesignRegistry
 from exomuscle.core import vocabulary as vocab
+from exomuscle.emg.stage import load_label
 from exomuscle.rsm.contracts import Decision
 
 STUDY = config["study"]
@@ -269,3 +270,56 @@ def weights_comparison_inputs(wildcards):
 
 def weights_outputs():
     return [f"{WEIGHTS_DIR}/comparison.csv"]
+
+
+# --- muscle forces against EMG (emg.smk) ---------------------------------------------------------------------
+EMG = config["emg"]
+EMG_DIR = f"results/tasks/{STUDY}/emg"  # the functional-task stage's folder
+EMG_FIG = f"{FIG}/emg"
+EMG_LOADS = [load_label(m) for m in EMG["hand_loads_kg"]]
+EMG_COSTS = list(EMG["costs"])
+EMG_WEIGHTS = config["forces"]["weights"] if EMG["weights"] == "forces" else EMG["weights"]
+EMG_LOAD_RE = r"[0-9]+(\.[0-9]+)?"
+
+
+def emg_trial():
+    """The EMG recording as a trial (path, window, units, marker set): its subject's settings."""
+    r = EMG["recording"]
+    s = config["recordings"]["files"]["subjects"][r["subject"]]
+    return dict(recording(DATA_ROOT / r["file"], r["window_s"], s.get("units")), markerset=s["markerset"])
+
+
+def emg_subject_model():
+    return f"{KIN}/calibration/{EMG['recording']['subject']}/model.json"
+
+
+def emg_all_outputs():
+    return ([f"{EMG_DIR}/comparison.csv", f"{EMG_DIR}/cocontraction.csv", f"{EMG_DIR}/comparison.md"]
+            + expand(f"{EMG_FIG}/{{cost}}_envelopes_forces.png", cost=EMG_COSTS))
+
+
+def emg_outputs():
+    """The default target's share: nothing unless emg.enabled (the config's cross-checks vouch for the rest)."""
+    return emg_all_outputs() if EMG["enabled"] else []
+
+
+def emg_target(wildcards):
+    """`snakemake emg` whatever emg.enabled says: a clear error when the study cannot run it."""
+    subjects = config["recordings"].get("files", {}).get("subjects", {}) if SOURCE == "files" else {}
+    if EMG["recording"]["subject"] not in subjects:
+        raise ValueError(f"emg: the recording's subject {EMG['recording']['subject']!r} must be one of "
+                         f"recordings.files.subjects in a real-data study (recordings.source: files; "
+                         f"try --configfile config/public_data.yaml)")
+    return emg_all_outputs()
+
+
+def emg_weights_inputs(wildcards):
+    if EMG_WEIGHTS == "calibration":
+        return {"optimal_weights": f"{RSM}/optimal_weights.csv"}
+    if EMG_WEIGHTS == "ratio":
+        return {"ratio_final": f"{RSM}/ratio/amm-{wildcards.cost}/final.json"}
+    return {}
+
+
+def emg_solves():
+    return [f"{EMG_DIR}/load_{m}/amm-{c}" for c in EMG_COSTS for m in EMG_LOADS]

@@ -250,7 +250,7 @@ def _condition(error: ValidationError, root: dict) -> str:
 
 def _cross_checks(config: Any) -> list[str]:
     """Relations between keys: window order, each task's subject defined, one recording per task, the ratio
-    search's space, levels and limits, Nyquist."""
+    search's space, levels and limits, Nyquist, the EMG comparison's subject and weights."""
     if not isinstance(config, Mapping):
         return []
     problems = []
@@ -286,10 +286,44 @@ def _cross_checks(config: Any) -> list[str]:
         elif factor == "r_Q" and isinstance(r_q, list) and len(r_q) == 2 and all(map(_is_number, r_q)) and not (
                 limits[0] <= r_q[0] and r_q[1] <= limits[1]):
             problems.append(f"rsm.ratio.limits.r_Q: {limits!r} must hold the initial space rsm.ratio.r_Q {r_q!r}")
+    problems += _emg_problems(config)
     rate, cutoff = _get(rec, "synthetic", "rate_hz"), _get(config, "kinematics", "filter", "cutoff_hz")
     if _get(rec, "source") == "synthetic" and _is_number(rate) and _is_number(cutoff) and cutoff >= rate / 2:
         problems.append(f"kinematics.filter.cutoff_hz: {cutoff!r} Hz must be below half the sampling rate "
                         f"recordings.synthetic.rate_hz ({rate!r} Hz), i.e. below {rate / 2!r} Hz")
+    return problems
+
+
+def _emg_problems(config: Mapping) -> list[str]:
+    """The EMG comparison: its window's order and band-pass edges always; when enabled, a real-data study whose
+    subjects include the recording's, and weights that exist for every cost it solves."""
+    emg = _get(config, "emg") or {}
+    problems = _window_problem("emg.recording.window_s", _get(emg, "recording", "window_s"))
+    low, high = _get(emg, "envelope", "band_low_hz"), _get(emg, "envelope", "band_high_hz")
+    if _is_number(low) and _is_number(high) and not low < high:
+        problems.append(f"emg.envelope.band_low_hz: {low!r} Hz must be below band_high_hz ({high!r} Hz)")
+    if _get(emg, "enabled") is not True:
+        return problems
+    rec = _get(config, "recordings") or {}
+    subjects = _get(rec, "files", "subjects") or {}
+    who = _get(emg, "recording", "subject")
+    if _get(rec, "source") != "files":
+        problems.append("emg.enabled: the EMG comparison needs recordings.source: files (real recordings)")
+    elif isinstance(who, str) and who not in subjects:
+        problems.append(f"emg.recording.subject: {who!r} is not a subject of recordings.files.subjects "
+                        f"(defined: {_words(subjects) or 'none'})")
+    weights = _get(emg, "weights")
+    if weights == "forces":
+        weights = _get(config, "forces", "weights")
+    if weights == "ratio" and "ratio" not in (_get(config, "rsm", "parametrisation") or []):
+        problems.append("emg.weights: ratio weights need rsm.parametrisation to list ratio")
+    if weights in ("calibration", "ratio"):
+        calibrated = _get(config, "rsm", "step2", "costs") or []
+        missing = [c for c in _get(emg, "costs") or [] if isinstance(c, str) and c not in calibrated]
+        if missing:
+            problems.append(f"emg.costs: {', '.join(missing)} not calibrated (rsm.step2.costs calibrates "
+                            f"{', '.join(map(str, calibrated)) or 'none'}); add the cost there or set emg.weights: "
+                            f"study")
     return problems
 
 
