@@ -133,6 +133,14 @@ def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dic
         f"{g} {peaks[g]['peak_mV']:.3f} mV ({peaks[g]['channel']})" for g in GROUPS if peaks[g]["peak_mV"]) + ".",
         "Elbow flexion torque from inverse dynamics (N·m, min to max): " + ", ".join(
             f"{load:g} kg {lo:.2f} to {hi:.2f}" for load, (lo, hi) in sorted(torque_ranges.items())) + ".", ""]
+    solves = table.drop_duplicates(["cost", "hand_load_kg"])
+    lines += ["How well each cost's solves carry the load (over the hand loads): " + "; ".join(
+        f"{COST_NAMES[c]} rRMSE_Q {g['rrmse_q_pct'].min():.0f}-{g['rrmse_q_pct'].max():.0f} % (the muscles' elbow "
+        f"torque against inverse dynamics), RMSE_traj {g['rmse_traj_mm'].min():.2f}-{g['rmse_traj_mm'].max():.2f} mm"
+        if c == solves["cost"].iloc[0] else
+        f"{COST_NAMES[c]} {g['rrmse_q_pct'].min():.0f}-{g['rrmse_q_pct'].max():.0f} %, "
+        f"{g['rmse_traj_mm'].min():.2f}-{g['rmse_traj_mm'].max():.2f} mm"
+        for c, g in solves.groupby("cost", sort=False)) + f"; weights: {solves['weights_source'].iloc[0]}.", ""]
     failed = table[~table["solve_success"]].drop_duplicates(["cost", "hand_load_kg"])
     if len(failed):
         lines += ["Not converged (kept in comparison.csv, flagged, left out of the ranking): " + ", ".join(
