@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from exomuscle.emg.comparison import ComparisonSettings, cocontraction, group_rows, rank_costs
+from exomuscle.emg.comparison import ComparisonSettings, cocontraction, group_rows, rank_costs, variation_per_s
 from exomuscle.emg.stage import compare, ranking_verdict
 from exomuscle.muscles.definition import MUSCLES, load_parameters
 
@@ -150,7 +150,7 @@ def test_the_stage_tables_rank_and_say_it(tmp_path):
     assert "Wen at 0 kg (Maximum_Iterations_Exceeded)" in md
     assert "The EMG co-contracts" in md
     assert "appears in the forces of Forster and not in those of Crowninshield" in md
-    assert "0 kg -0.50 to 0.90" in md
+    assert "0 kg -0.50 to 0.90" in md and "Chattering" not in md
     coco = pd.read_csv(out["cocontraction.csv"])
     assert list(coco["source"]) == ["emg", "forces", "forces", "forces"]
     fo_pair = coco[(coco["cost"] == "fo")].iloc[0]
@@ -168,3 +168,11 @@ def test_a_ranking_of_poor_correlations_names_no_follower():
     assert sentence.startswith("**No cost follows the EMG**: the best mean r is Forster's, 0.350, against "
                                "Crowninshield 0.050")
     assert "2 of 4 best lags sit at the search bound" in sentence
+
+
+def test_variation_per_s_tells_a_burst_from_chatter():
+    smooth = burst(TIME, 0.8, 1.6, floor=0.0)
+    assert variation_per_s(TIME, smooth) == pytest.approx(2 / 3.0, rel=1e-3)  # up 1 and down 1 over 3 s
+    chatter = smooth * (np.arange(TIME.size) % 2)  # every other sample at zero
+    assert variation_per_s(TIME, chatter) > 20 * variation_per_s(TIME, smooth)
+    assert variation_per_s(TIME, np.zeros_like(TIME)) == 0.0

@@ -5,6 +5,9 @@ Pearson r of the summed force against the group's envelope on the envelope's tim
 there), the lag maximising their cross-correlation (positive: the force after the EMG; `timing.best_lag`), and
 the onset/offset of the first/last burst above `onoff.threshold` of each signal's range (`timing.timing_error`).
 
+Each row also gives the total variation per second of the envelope and of the force (over their peaks): a force
+whose variation is many times its envelope's chatters between collocation points, and its timing means little.
+
 A group whose force never exceeds `silent_fraction` of its summed peak isometric force is *silent*: its shape
 is solver noise around zero, so r, lag and on/off are left NaN and the row says so; ranking the costs counts a
 silent group as r = 0 (it does not follow a burst its EMG has).
@@ -59,8 +62,10 @@ def group_rows(emg: pd.DataFrame, forces: pd.DataFrame, fmax: dict[str, float],
         e = emg[group].to_numpy()[inside]
         f = np.interp(t, force_t, forces[list(muscles)].sum(axis=1).to_numpy())
         peak, floor = float(np.max(f)), settings.silent_fraction * sum(fmax[m] for m in muscles)
+        own = forces[list(muscles)].sum(axis=1).to_numpy()
         row = {"muscle_group": group, "n_samples": int(t.size), "force_peak_n": peak, "force_silent": peak < floor,
-               "emg_window_peak": float(np.max(e))}
+               "emg_window_peak": float(np.max(e)), "emg_variation_per_s": variation_per_s(t, e),
+               "force_variation_per_s": variation_per_s(force_t, own)}
         if peak < floor:
             row.update(correlation=np.nan, lag_s=np.nan, lag_r=np.nan, lag_at_bound=False, onset_error_s=np.nan,
                        offset_error_s=np.nan, emg_onset_s=_first_on(t, e, onoff), force_onset_s=np.nan,
@@ -74,6 +79,14 @@ def group_rows(emg: pd.DataFrame, forces: pd.DataFrame, fmax: dict[str, float],
                        emg_offset_s=_last_off(t, e, onoff), force_offset_s=_last_off(t, f, onoff))
         rows.append(row)
     return rows
+
+
+def variation_per_s(time, x) -> float:
+    """Total variation of x over its peak, per second: about 2 per burst-second for a smooth burst; tens when a
+    solve's forces chatter between collocation points (a numerical artefact, not a force estimate)."""
+    t, x = np.asarray(time, float), np.asarray(x, float)
+    peak = float(np.max(np.abs(x)))
+    return float(np.sum(np.abs(np.diff(x))) / peak / (t[-1] - t[0])) if peak > 0 else 0.0
 
 
 def cocontraction(time, biceps, triceps, settings: ComparisonSettings, silent: dict[str, bool] | None = None) -> dict:

@@ -141,6 +141,13 @@ def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dic
         f"{COST_NAMES[c]} {g['rrmse_q_pct'].min():.0f}-{g['rrmse_q_pct'].max():.0f} %, "
         f"{g['rmse_traj_mm'].min():.2f}-{g['rmse_traj_mm'].max():.2f} mm"
         for c, g in solves.groupby("cost", sort=False)) + f"; weights: {solves['weights_source'].iloc[0]}.", ""]
+    rough = table[table["force_variation_per_s"] > CHATTER_RATIO * table["emg_variation_per_s"]]
+    if len(rough):
+        lines += [f"Chattering forces (total variation per second over {CHATTER_RATIO:g} times their envelope's; "
+                  "read their timing with care): " + ", ".join(
+                      f"{COST_NAMES[c]} {g} at {m:g} kg ({v:.0f}/s against {e:.1f}/s)" for c, m, g, v, e in
+                      zip(rough["cost"], rough["hand_load_kg"], rough["muscle_group"], rough["force_variation_per_s"],
+                          rough["emg_variation_per_s"])) + ".", ""]
     failed = table[~table["solve_success"]].drop_duplicates(["cost", "hand_load_kg"])
     if len(failed):
         lines += ["Not converged (kept in comparison.csv, flagged, left out of the ranking): " + ", ".join(
@@ -178,6 +185,7 @@ def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dic
 
 
 FOLLOWS_R = 0.5  # below this mean r, "best" would only name the least bad
+CHATTER_RATIO = 5.0  # a force varying this many times more than its envelope chatters
 
 
 def ranking_verdict(ranked: pd.DataFrame, table: pd.DataFrame) -> str:
