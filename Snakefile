@@ -18,6 +18,7 @@ include: "workflow/rules/ga.smk"
 include: "workflow/rules/weights.smk"
 include: "workflow/rules/tasks.smk"
 include: "workflow/rules/moco.smk"
+include: "workflow/rules/emg.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -31,6 +32,7 @@ rule all:
         weights_outputs(),
         forces_outputs(),
         moco_outputs() if MOCO["enabled"] else [],
+        emg_outputs(),
         report_figures(),
         published_outputs(),
     default_target: True
@@ -39,7 +41,8 @@ rule all:
 # One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`,
 # `snakemake rsm` (the weight calibration), `snakemake ga` (the NSGA-II search), `snakemake weights` (the
 # weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks),
-# `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse).
+# `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse), `snakemake emg` (the box lift's
+# muscle forces against its EMG, whatever emg.enabled says).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -80,3 +83,8 @@ rule tasks:
 rule moco:
     input:
         moco_outputs(),
+
+
+rule emg:
+    input:
+        emg_target,
