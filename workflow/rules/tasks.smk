@@ -67,6 +67,7 @@ rule tasks_figures:
                      category="Functional tasks", subcategory="{task}"),
     params:
         variants=lambda w: forces_variants(),
+        muscles=ocp_build_params()["muscles"],
         report=config["report"],
     wildcard_constraints:
         task=vocab.wildcard(vocab.TASKS),

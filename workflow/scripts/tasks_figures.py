@@ -2,7 +2,8 @@
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0])
-from exomuscle.tasks.figures import task_figures  # noqa: E402
+from exomuscle.ocp.stage import solve_figures  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params
-task_figures(i.model, i.kinematics, i.torques, dict(zip(p.variants, i.solves)), o.forces, o.wrist, p.report["dpi"])
+solve_figures(i.model, i.kinematics, i.torques, dict(zip(p.variants, i.solves)), p.muscles, o.wrist, o.forces,
+              p.report["dpi"])
