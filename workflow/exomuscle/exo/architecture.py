@@ -34,6 +34,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from exomuscle.exo.definition import (
@@ -61,6 +62,22 @@ DEG = np.pi / 180.0
 # The study's trial A7 motor set (Table 5.1): XH540-W270 at S.AA, two at S.FE and at E.FE, XM430-W350 at F.PS.
 STUDY_MOTORS = {"shoulder_abduction": "XH540-W270", "shoulder_flexion_front": "XH540-W270",
                 "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350"}
+
+
+def _sqrt(x):
+    return ca.sqrt(x) if isinstance(x, ca.SX) else np.sqrt(x)
+
+
+def _cos(x):
+    return ca.cos(x) if isinstance(x, ca.SX) else np.cos(x)
+
+
+def _sin(x):
+    return ca.sin(x) if isinstance(x, ca.SX) else np.sin(x)
+
+
+def _dot(a, b):
+    return ca.dot(a, ca.DM(b)) if isinstance(a, ca.SX) else float(np.dot(a, b))
 
 
 def unit(v) -> np.ndarray:
@@ -100,22 +117,29 @@ class Landmarks:
 @dataclass
 class _Builder:
     """Joints from global reference-assembly geometry: each link's origin is a global point; locations are
-    converted into the parent's frame (parallel to the thorax) by subtracting the parent's origin."""
+    converted into the parent's frame (parallel to the thorax) by subtracting the parent's origin.
+
+    `symbolic`: the dimensions are CasADi symbols (the geometric customisation), so every location stays a
+    CasADi expression of them instead of a float triple; axes never depend on the dimensions."""
 
     joints: list
     origins: dict
     anchors: dict  # link -> {name: global point or (start, end) segment}, for the mass model
+    symbolic: bool = False
+
+    def vec(self, v):
+        return v if self.symbolic else vec3(v)
 
     def add(self, name, parent, child, kind, origin, axis, axis_point=None, lower=-np.pi, upper=np.pi,
             role="passive", study_index=None):
         base = self.origins[parent]
         axis_point = origin if axis_point is None else axis_point
-        self.joints.append(DeviceJoint(name, parent, child, kind, vec3(origin - base), vec3(unit(axis)),
-                                       vec3(axis_point - base), float(lower), float(upper), role, study_index))
-        self.origins[child] = np.asarray(origin, float)
+        self.joints.append(DeviceJoint(name, parent, child, kind, self.vec(origin - base), vec3(unit(axis)),
+                                       self.vec(axis_point - base), float(lower), float(upper), role, study_index))
+        self.origins[child] = origin if self.symbolic else np.asarray(origin, float)
 
     def local(self, link, point) -> tuple:
-        return vec3(np.asarray(point) - self.origins[link])
+        return self.vec(point - self.origins[link])
 
     def anchor(self, link, name, value):
         self.anchors.setdefault(link, {})[name] = value
@@ -125,13 +149,38 @@ def study_device(model: Model, dims: dict[str, Dimension] | None = None, alignme
                  flexion_drive: str = FOUR_BAR, inertia: dict | None = None) -> Device:
     """The study's device on a subject: `dims` default to the ratios of dimensions.initial_dimensions,
     `alignment` to an ideally aligned device, `inertia` (link -> BodyInertia) to the mass breakdown's."""
-    if flexion_drive not in (FOUR_BAR, DIRECT):
-        raise ValueError(f"flexion_drive {flexion_drive!r} is not {FOUR_BAR!r} or {DIRECT!r}")
     dims = dims or initial_dimensions(model)
     alignment = alignment or Alignment()
-    d = dimension_values(dims)
+    b, cuts, motors, springs, gas = _assemble(model, dimension_values(dims), alignment, flexion_drive, False)
+    if inertia is None:
+        from exomuscle.exo.masses import link_inertias, load_breakdown
+        inertia = link_inertias(load_breakdown(), b.anchors, b.origins, b.joints, flexion_drive)
+    info = {"architecture": "study (Figure 5.1)", "flexion_drive": flexion_drive,
+            "dimensions": dimension_values(dims),
+            "alignment": {r: {"translation": list(o.translation), "rotation": list(o.rotation)}
+                          for r, o in alignment.offsets.items()},
+            "anchors": _jsonable_anchors(b.anchors)}
+    return Device("study_exoskeleton", tuple(b.joints), inertia, cuts, motors, springs, (gas,),
+                  tuple(map(float, model.neutral)), info)
+
+
+def parametric_device(model: Model, values: dict, alignment: Alignment | None = None,
+                      flexion_drive: str = FOUR_BAR) -> tuple[Device, dict]:
+    """The same device with its dimensions as CasADi symbols (name -> SX scalar): every joint location, cut point
+    and spring anchor is then an SX expression of them (axes, ranges and topology do not depend on them), so the
+    geometric customisation differentiates the loop residual with respect to the dimensions too. No inertia.
+    Returns the device and its anchors (link -> named global points, SX), the collision model's geometry."""
+    b, cuts, motors, springs, gas = _assemble(model, values, alignment or Alignment(), flexion_drive, True)
+    device = Device("study_exoskeleton_parametric", tuple(b.joints), {}, cuts, motors, springs, (gas,),
+                    tuple(map(float, model.neutral)), {"flexion_drive": flexion_drive})
+    return device, b.anchors
+
+
+def _assemble(model: Model, d: dict, alignment: Alignment, flexion_drive: str, symbolic: bool):
+    if flexion_drive not in (FOUR_BAR, DIRECT):
+        raise ValueError(f"flexion_drive {flexion_drive!r} is not {FOUR_BAR!r} or {DIRECT!r}")
     lm = Landmarks.of(model)
-    b = _Builder([], {ROOT: np.zeros(3)}, {})
+    b = _Builder([], {ROOT: np.zeros(3)}, {}, symbolic)
     upper_arm_link = _shoulder_module(b, lm, d, alignment, flexion_drive)
     forearm = _elbow_module(b, lm, d, alignment, upper_arm_link)
     cuts = [_brace("upper_arm_brace", b, upper_arm_link, lm.gh + d["upper_arm_brace_distance"] * unit(lm.elbow - lm.gh),
@@ -148,16 +197,7 @@ def study_device(model: Model, dims: dict[str, Dimension] | None = None, alignme
     springs = (TorsionSpring("shoulder_abduction_spring", "shoulder_abduction_motor"),
                TorsionSpring("elbow_spring", "elbow_motor"))
     gas = b.anchors.pop("_gas_spring")
-    if inertia is None:
-        from exomuscle.exo.masses import link_inertias, load_breakdown
-        inertia = link_inertias(load_breakdown(), b.anchors, b.origins, b.joints, flexion_drive)
-    info = {"architecture": "study (Figure 5.1)", "flexion_drive": flexion_drive,
-            "dimensions": dimension_values(dims),
-            "alignment": {r: {"translation": list(o.translation), "rotation": list(o.rotation)}
-                          for r, o in alignment.offsets.items()},
-            "anchors": _jsonable_anchors(b.anchors)}
-    return Device("study_exoskeleton", tuple(b.joints), inertia, tuple(cuts), tuple(motors), springs, (gas,),
-                  tuple(map(float, model.neutral)), info)
+    return b, tuple(cuts), tuple(motors), springs, gas
 
 
 def _shoulder_module(b: _Builder, lm: Landmarks, d: dict, alignment: Alignment, drive: str) -> str:
@@ -167,9 +207,9 @@ def _shoulder_module(b: _Builder, lm: Landmarks, d: dict, alignment: Alignment, 
     P4 = gh + d["aa_bearing_offset"] * aa_axis
     P2 = P4 - d["rail_to_bearing_depth"] * X
     half = d["rail_to_bearing_depth"] / 2
-    if d["yaw_link_length"] <= half:
+    if not isinstance(half, ca.SX) and d["yaw_link_length"] <= half:
         raise ValueError("yaw_link_length must exceed half of rail_to_bearing_depth (the links must reach P4)")
-    P3 = (P2 + P4) / 2 - np.sqrt(d["yaw_link_length"] ** 2 - half**2) * Z
+    P3 = (P2 + P4) / 2 - _sqrt(d["yaw_link_length"] ** 2 - half**2) * Z
     b.add("shoulder_elevation_slide", ROOT, "shoulder_slider", PRISMATIC, P2, Y, lower=-0.08, upper=0.08,
           study_index=1)
     b.add("girdle_yaw_1", "shoulder_slider", "yaw_link_1", REVOLUTE, P2, Y, lower=-150 * DEG, upper=150 * DEG,
@@ -198,7 +238,7 @@ def _shoulder_module(b: _Builder, lm: Landmarks, d: dict, alignment: Alignment, 
     b.anchor("aa_link", "segment", (P4, A))
     if drive == FOUR_BAR:
         phi = d["ground_link_angle"]
-        D = A + d["ground_link_length"] * (np.cos(phi) * c0 + np.sin(phi) * n0)
+        D = A + d["ground_link_length"] * (_cos(phi) * c0 + _sin(phi) * n0)
         C = D + (B - A)
         b.add("shoulder_flexion_rear_crank", "aa_link", "fe_crank", REVOLUTE, D, axis, G(D), -45 * DEG, 125 * DEG,
               "shoulder_flexion", 7)
@@ -244,7 +284,7 @@ def _elbow_module(b: _Builder, lm: Landmarks, d: dict, alignment: Alignment, par
           study_index=13)
     F = E + d["forearm_brace_distance"] * u
     p = unit(lm.pro_sup_axis)
-    P14 = lm.pro_sup_point + np.dot(F - lm.pro_sup_point, p) * p  # the ring's centre: on the axis, at the brace
+    P14 = lm.pro_sup_point + _dot(F - lm.pro_sup_point, p) * p  # the ring's centre: on the axis, at the brace
     ps = alignment.of("pro_sup")
     point, axis = ps.apply(P14, P14, p)
     b.add("pro_sup_motor", "forearm_hinge", "pro_sup_ring", REVOLUTE, P14, axis, point, -100 * DEG, 100 * DEG,
@@ -264,7 +304,7 @@ def _elbow_module(b: _Builder, lm: Landmarks, d: dict, alignment: Alignment, par
 def _brace(name: str, b: _Builder, link: str, point: np.ndarray, segment: str, R_segment, p_segment) -> Cut:
     """A body cut: the link and the segment share `point` and the segment's orientation (as at reference)."""
     b.anchor(link, f"brace:{name.removesuffix('_brace')}", point)
-    return Cut(name, BODY_CUT, link, b.local(link, point), segment, vec3(R_segment.T @ (point - p_segment)), True,
+    return Cut(name, BODY_CUT, link, b.local(link, point), segment, b.vec(R_segment.T @ (point - p_segment)), True,
                rotation=mat3(R_segment))
 
 
@@ -310,4 +350,4 @@ def _jsonable_anchors(anchors: dict) -> dict:
     return out
 
 
-__all__ = ["study_device", "elbow_only_device", "Landmarks", "AxisOffset", "Alignment", "FOUR_BAR", "DIRECT"]
+__all__ = ["study_device", "parametric_device", "elbow_only_device", "Landmarks", "AxisOffset", "Alignment", "FOUR_BAR", "DIRECT"]

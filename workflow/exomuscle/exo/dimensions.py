@@ -146,7 +146,9 @@ class AxisOffset:
     def apply(self, pivot, point, direction=None):
         """The offset applied to a point of the joint's geometry (rigidly about `pivot`) and to an axis."""
         Rm = self.rotation_matrix
-        moved = np.asarray(pivot) + np.asarray(self.translation) + Rm @ (np.asarray(point) - np.asarray(pivot))
+        # numbers become arrays; a CasADi expression of the dimensions (the customisation) stays one
+        pivot, point = (x if hasattr(x, "nnz") else np.asarray(x, float) for x in (pivot, point))
+        moved = pivot + np.asarray(self.translation) + Rm @ (point - pivot)
         return moved if direction is None else (moved, Rm @ np.asarray(direction))
 
 

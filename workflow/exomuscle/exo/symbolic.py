@@ -20,6 +20,11 @@ from exomuscle.exo.definition import BODY_CUT, PRISMATIC, ROOT, Device
 from exomuscle.model.symbolic import SymbolicModel, rotation
 
 
+def _col(v):
+    """A location as a CasADi column: SX when the device is parametric in its dimensions, else numbers."""
+    return v if isinstance(v, ca.SX) else ca.DM(np.asarray(v, float))
+
+
 def vee_skew(E):
     """vee((E − Eᵀ)/2): the rotation vector of E to first order (sin θ · axis), zero at E = I."""
     return 0.5 * ca.vertcat(E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1])
@@ -41,7 +46,7 @@ class SymbolicDevice:
         p = {ROOT: ca.SX.zeros(3)}
         for i, j in enumerate(self.device.joints):
             Rp, pp = R[j.parent], p[j.parent]
-            a, o, s = ca.DM(j.axis), ca.DM(j.origin), ca.DM(j.axis_point)
+            a, o, s = ca.DM(j.axis), _col(j.origin), _col(j.axis_point)
             if j.kind == PRISMATIC:
                 R[j.child], p[j.child] = Rp, pp + Rp @ (o + a * q[i])
             else:
@@ -54,7 +59,7 @@ class SymbolicDevice:
 
     def link_point(self, link: str, local) -> ca.SX:
         R, p = self.link_pose(link)
-        return p + R @ ca.DM(np.asarray(local, float))
+        return p + R @ _col(local)
 
     def _other_pose(self, cut):
         return self.user.body_pose(cut.other) if cut.other_is_user else self.link_pose(cut.other)
@@ -64,7 +69,7 @@ class SymbolicDevice:
         R_l, p_l = self.link_pose(cut.link)
         R_o, p_o = self._other_pose(cut)
         F = ca.DM(np.asarray(cut.frame))
-        position = F.T @ R_o.T @ ((p_l + R_l @ ca.DM(cut.point_link)) - (p_o + R_o @ ca.DM(cut.point_other)))
+        position = F.T @ R_o.T @ ((p_l + R_l @ _col(cut.point_link)) - (p_o + R_o @ _col(cut.point_other)))
         rows = [position[k] for k in range(3)]
         if cut.kind == BODY_CUT:
             orientation = vee_skew(F.T @ R_o.T @ R_l @ ca.DM(np.asarray(cut.rotation)) @ F)
