@@ -18,6 +18,7 @@ include: "workflow/rules/ga.smk"
 include: "workflow/rules/weights.smk"
 include: "workflow/rules/tasks.smk"
 include: "workflow/rules/moco.smk"
+include: "workflow/rules/exo.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -31,6 +32,7 @@ rule all:
         weights_outputs(),
         forces_outputs(),
         moco_outputs() if MOCO["enabled"] else [],
+        exo_outputs() if exo_in_all() else [],
         report_figures(),
         published_outputs(),
     default_target: True
@@ -39,7 +41,8 @@ rule all:
 # One target per stage, for partial runs: `snakemake kinematics`, `snakemake muscles`, `snakemake ocp`,
 # `snakemake rsm` (the weight calibration), `snakemake ga` (the NSGA-II search), `snakemake weights` (the
 # weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks),
-# `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse).
+# `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse), `snakemake exo` (the
+# exoskeleton customised to the subject, its loop closure, distances, brace wrenches and figure).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -80,3 +83,8 @@ rule tasks:
 rule moco:
     input:
         moco_outputs(),
+
+
+rule exo:
+    input:
+        exo_outputs(),

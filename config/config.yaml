@@ -157,3 +157,35 @@ moco:
     optimal_force_nm: 100.0
     coordinates: {elbow_flexion: 1.0}
   compare: [elbow_flexion, shoulder_flexion, pro_sup]
+
+exo:
+  enabled: true
+  tasks: [es, zc, ar]
+  flexion_drive: four_bar
+  alignment: {}
+  initial_dimensions_m: {}
+  customisation:
+    p_loop: 10000.0
+    p_dist: 1.0
+    alpha: [1.0, 1.0, 1.0, 1.0, 1.0, 5.0, 5.0, 1.0]
+    regularisation: 1.0e-3
+    frames_per_task: 12
+    dimension_bounds: [0.5, 2.0]
+    fixed: [upper_arm_brace_distance, forearm_brace_distance]
+    yaw_reach_margin_m: 0.005
+    yaw_reach_fraction: 0.95
+    clearance_m: 0.002
+    gas_spring_length_m: [0.09, 0.16]
+    landmarks: {c7: C7, ts: SCAP_TS}
+    volumes:
+      torso_half_width_ratio: 0.80
+      shoulder_radius_ratio: 0.17
+      upper_arm_radius_ratio: 0.13
+      elbow_radius_ratio: 0.15
+      forearm_radius_ratio: 0.14
+      link_radius_m: 0.012
+      motor_radius_m: 0.025
+    smoothing_m: 1.0e-5
+    ipopt: {tol: 1.0e-8, max_iter: 3000}
+  figure:
+    frames_per_task: 3

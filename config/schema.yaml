@@ -919,6 +919,156 @@ properties:
         uniqueItems: true
         default: [elbow_flexion, shoulder_flexion, pro_sup]
 
+  exo:
+    description: "The exoskeleton of chapter 5.1 (exomuscle.exo): the study's device customised to the subject over the identified kinematics of `tasks` (Eq. 5.1-5.3), checked on every frame, its brace wrenches along each task and a figure of it on the arm, in results/exo/<study>/. Target `snakemake exo`."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        description: Put the stage in the default target (rule all) when the study has every one of `tasks`.
+        type: boolean
+        default: true
+      tasks:
+        description: The tasks whose frames the customisation fits together (the study's ES, ZC and AR); each must be one of the study's `tasks`, all on one subject.
+        type: array
+        items: {$ref: "#/$defs/task"}
+        minItems: 1
+        uniqueItems: true
+        default: [es, zc, ar]
+      flexion_drive:
+        description: The shoulder flexion drive, the study's four-bar closed by a ball cut, or a direct drive (a documented option).
+        type: string
+        enum: [four_bar, direct]
+        default: four_bar
+      alignment:
+        description: "Offsets of the motorised axes from the anatomical ones they assist, per axis (shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup): {translation_m: [x, y, z] (m), rotation_deg: [rx, ry, rz] (rotation vector, degrees)} in thorax-frame directions; empty: an ideally aligned device."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          shoulder_abduction: {$ref: "#/$defs/axis_offset", description: "Offset of the device's shoulder_abduction axis."}
+          shoulder_flexion: {$ref: "#/$defs/axis_offset", description: "Offset of the device's shoulder_flexion axis."}
+          elbow_flexion: {$ref: "#/$defs/axis_offset", description: "Offset of the device's elbow_flexion axis."}
+          pro_sup: {$ref: "#/$defs/axis_offset", description: "Offset of the device's pro_sup axis."}
+      initial_dimensions_m:
+        description: Initial dimensions set directly (name -> value in m, the angle in rad) instead of their ratio of the subject's measurements (exo.dimensions.DIMENSIONS names them); empty uses every ratio.
+        type: object
+        additionalProperties: {type: number, description: "A dimension's initial value (m, or rad for the angle)."}
+        default: {}
+      customisation:
+        description: The geometric customisation (Eq. 5.1-5.3, exomuscle.exo.customisation).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          p_loop:
+            description: Weight of the loop-closure term L_c = h'h/2 (h in m and sines of angles), the study's 1e4.
+            type: number
+            minimum: 0
+            default: 10000.0
+          p_dist:
+            description: Weight of the distance term D = sum alpha_i d_i (m), the study's 1.
+            type: number
+            minimum: 0
+            default: 1.0
+          alpha:
+            description: The eight distances' coefficients alpha (d1..d8, exo.proximity), the study's 1 and 5 for the shoulder's d6-d7.
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 8
+            maxItems: 8
+            default: [1.0, 1.0, 1.0, 1.0, 1.0, 5.0, 5.0, 1.0]
+          regularisation:
+            description: "Weight of sum((l - l_ini)/l_ini)^2, which keeps the dimensions the objective hardly sees at their initial values so the optimum is unique (1e-6 let the four-bar's lengths drift a few per cent for a 1e-5 gain in the objective; 1e-3 moves the others by under 0.1 mm)."
+            type: number
+            minimum: 0
+            default: 1.0e-3
+          frames_per_task:
+            description: Frames of each task in the one NLP (evenly spread, ends included); every frame is checked afterwards.
+            type: integer
+            minimum: 1
+            default: 12
+          dimension_bounds:
+            description: "[low, high] bounds of every free dimension as ratios of its initial value."
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            maxItems: 2
+            default: [0.5, 2.0]
+          fixed:
+            description: "Dimensions held at their initial values. The braces' sites by default, as the penalty lets a brace slide to where its closure error weighs least (free, the upper-arm brace ran to its bound, past the elbow)."
+            type: array
+            items: {type: string}
+            uniqueItems: true
+            default: [upper_arm_brace_distance, forearm_brace_distance]
+          yaw_reach_margin_m:
+            description: The yaw links exceed half the rail-to-bearing depth by at least this (m), so they reach the bearing.
+            type: number
+            minimum: 0
+            default: 0.005
+          yaw_reach_fraction:
+            description: On every frame of the NLP the yaw chain's top-view span P2-P4 stays below this share of its two links' reach, so it never straightens (a singular h_v, where the exact closure is lost) between the frames; without it Newton lost the closure of the customised device at frame 241 of ES.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.95
+          clearance_m:
+            description: Every collision gap on the NLP's frames is at least this (m), a margin for the frames between them (every frame is checked in assembly.csv).
+            type: number
+            minimum: 0
+            default: 0.002
+          gas_spring_length_m:
+            description: "[closed, extended] length of the flexion gas spring (m), kept along every frame; the study gives no model: an assumed 90-160 mm spring."
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 2
+            maxItems: 2
+            default: [0.09, 0.16]
+          landmarks:
+            description: The subject model's markers standing for C7 and the scapula's trigonum spinae (TS) in the distances.
+            type: object
+            additionalProperties: false
+            properties:
+              c7: {description: Marker on the thorax at C7., type: string, default: C7}
+              ts: {description: Marker on the scapula at its trigonum spinae., type: string, default: SCAP_TS}
+            default: {c7: C7, ts: SCAP_TS}
+          volumes:
+            description: The collision model (exo.proximity.BodyVolumes); ratios are of the subject's shoulder half-width (torso) and humerus or forearm length.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              torso_half_width_ratio: {description: Torso ellipse's lateral half-axis / shoulder half-width (its antero-posterior half-axis is half the incisura-C7 depth)., type: number, exclusiveMinimum: 0, default: 0.80}
+              shoulder_radius_ratio: {description: Shoulder sphere's radius (about GH) / humerus length., type: number, exclusiveMinimum: 0, default: 0.17}
+              upper_arm_radius_ratio: {description: Upper-arm cylinder's radius / humerus length., type: number, exclusiveMinimum: 0, default: 0.13}
+              elbow_radius_ratio: {description: Elbow sphere's radius / forearm length., type: number, exclusiveMinimum: 0, default: 0.15}
+              forearm_radius_ratio: {description: Forearm cylinder's radius / forearm length., type: number, exclusiveMinimum: 0, default: 0.14}
+              link_radius_m: {description: Radius of the device's link tubes (m)., type: number, minimum: 0, default: 0.012}
+              motor_radius_m: {description: Radius of a motor about its point (m; a Dynamixel XH540 is 34 x 58 x 46 mm)., type: number, minimum: 0, default: 0.025}
+          smoothing_m:
+            description: The epsilon of the distances' smooth norms sqrt(|v|^2 + eps^2) (m), which makes d6-d7 differentiable at zero.
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0e-5
+          ipopt:
+            description: IPOPT options over the customisation's defaults (tol 1e-8, mumps_scaling 0)
+            additionalProperties: true
+            type: object
+            default: {tol: 1.0e-8, max_iter: 3000}
+      figure:
+        description: The figure of the device on the arm.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          frames_per_task:
+            description: Frames drawn per task (evenly spread, ends included).
+            type: integer
+            minimum: 1
+            maximum: 8
+            default: 3
+
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:
   desirability:
@@ -940,6 +1090,13 @@ $defs:
     items: {type: number, exclusiveMinimum: 0}
     minItems: 2
     maxItems: 2
+  axis_offset:
+    description: How far a motorised axis sits from the anatomical one, at the reference assembly.
+    type: object
+    additionalProperties: false
+    properties:
+      translation_m: {description: "Translation of the axis line (m), thorax-frame directions.", type: array, items: {type: number}, minItems: 3, maxItems: 3, default: [0.0, 0.0, 0.0]}
+      rotation_deg: {description: "Rotation vector of its direction (degrees) about the anatomical axis point.", type: array, items: {type: number}, minItems: 3, maxItems: 3, default: [0.0, 0.0, 0.0]}
   task:
     description: A study task identifier.
     type: string

@@ -136,6 +136,31 @@ def ocp_task_inputs(task):
             "thorax": f"{KIN}/{task}/thorax_pose.csv", "model": f"{KIN}/calibration/{task_subject(task)}/model.json"}
 
 
+EXO = config["exo"]
+EXO_DIR = f"results/exo/{STUDY}"
+EXO_RESOURCES = sorted(str(p) for p in Path("resources/exo").glob("*.csv"))
+
+
+def exo_outputs():
+    """The exoskeleton stage's artifacts (workflow/rules/exo.smk)."""
+    return [f"{EXO_DIR}/{name}" for name in ("dimensions.csv", "loop_closure.csv", "distances.csv", "assembly.csv",
+                                             "braces.csv", "device_on_arm.png")]
+
+
+def exo_in_all():
+    """exo.enabled puts the stage in rule all, for a study that has every one of exo.tasks."""
+    return EXO["enabled"] and all(t in TASKS for t in EXO["tasks"])
+
+
+def exo_task_inputs(wildcards=None):
+    """Every exo task's identified motion and model, named <task>_<kind>; refuses tasks the study lacks (checked
+    only when an exo job is planned)."""
+    missing = [t for t in EXO["tasks"] if t not in TASKS]
+    if missing:
+        raise ValueError(f"exo.tasks: {', '.join(missing)} not in the study's tasks ({', '.join(TASKS)})")
+    return {f"{t}_{k}": v for t in EXO["tasks"] for k, v in ocp_task_inputs(t).items()}
+
+
 MOCO = config["moco"]
 MOCO_DIR = f"results/moco/{STUDY}/{MOCO['task']}"
 

@@ -1,0 +1,102 @@
+"""The geometric customisation (Eq. 5.1-5.3): the parametric device is the built one, a one-dimension one-frame
+case lands on its hand-computed optimum, and the customised study device closes along every task, in range and
+clear of the body."""
+import casadi as ca
+import numpy as np
+import pytest
+from exomuscle.exo.architecture import parametric_device, study_device
+from exomuscle.exo.assembly import check_assembly
+from exomuscle.exo.customisation import Customisation, CustomisationSettings, cut_errors
+from exomuscle.exo.dimensions import DIMENSIONS, dimension_values, initial_dimensions
+from exomuscle.exo.loop import Loop
+from exomuscle.exo.proximity import BodyVolumes
+from exomuscle.exo.stage import customised_dimensions, subsample
+from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.recordings.synthetic import joint_trajectory
+
+NAMES = list(DIMENSIONS)
+
+
+def test_the_parametric_device_is_the_built_one_at_any_dimensions(model, sym, rng):
+    l = ca.SX.sym("l", len(NAMES))
+    device, _ = parametric_device(model, {n: l[i] for i, n in enumerate(NAMES)})
+    sdev = SymbolicDevice(device, sym)
+    h = ca.Function("h", [sym.q, sdev.q_v, l], [sdev.h_expr])
+    dims0 = initial_dimensions(model)
+    for _ in range(2):
+        values = np.array(list(dimension_values(dims0).values())) * rng.uniform(0.8, 1.2, len(NAMES))
+        built = SymbolicDevice(study_device(model, customised_dimensions(dims0, values), inertia={}), sym)
+        q_u, q_v = model.neutral + 0.1 * rng.standard_normal(12), 0.1 * rng.standard_normal(14)
+        assert np.abs(np.asarray(built.loop(q_u, q_v)) - np.asarray(h(q_u, q_v, values))).max() < 1e-14
+
+
+def test_one_dimension_one_frame_lands_on_the_collision_bound(model, sym):
+    """Only elbow_lateral_offset free, the neutral pose: d8 = |E_lat − E| pulls the elbow motor in until it touches
+    the elbow sphere, so the optimum is d8 = r_elbow + r_motor (0.15 L_f + 0.025 m). The offset equals d8 up to the
+    closure the penalty gives up (the shoulder distances pull the device off the exact closure by about
+    ∂D/∂q / p_loop: microns here)."""
+    fixed = tuple(n for n in NAMES if n != "elbow_lateral_offset")
+    volumes = BodyVolumes(torso_half_width_ratio=0.05, shoulder_radius_ratio=0.01, upper_arm_radius_ratio=0.01,
+                          forearm_radius_ratio=0.01)  # the elbow sphere alone can bind
+    settings = CustomisationSettings(fixed=fixed, regularisation=0.0, frames_per_task=1, volumes=volumes)
+    custom = Customisation(model, sym, settings)
+    l0 = np.array(list(dimension_values(initial_dimensions(model)).values()))
+    result = custom.solve(model.neutral[None, :], np.zeros((1, 14)), l0)
+    assert result["success"], result["status"]
+    expected = volumes.radii(model)["elbow"] + volumes.motor_radius
+    k = NAMES.index("elbow_lateral_offset")
+    assert l0[k] < expected  # the initial ratio puts the motor inside the elbow: the constraint moves it out
+    ev = custom.evaluate(model.neutral[None, :], result["q_v"], result["l"])
+    assert ev["d"][0, 7] == pytest.approx(expected, abs=1e-7)
+    assert result["l"][k] == pytest.approx(expected, abs=1e-5)
+    assert np.abs(ev["h"]).max() < 1e-4
+    assert np.delete(result["l"], k) == pytest.approx(np.delete(l0, k), abs=0)
+    assert ev["gaps"].min() > -1e-8
+
+
+@pytest.fixture(scope="module")
+def customised(model, sym):
+    """The default settings on 6 frames of each of ES, ZC and AR (the synthetic truth), from Newton's closure. With
+    3 frames the frames between them lost the closure (the yaw chain straightened) and a collision gap of -2 mm
+    opened; 6 frames and the 2 mm clearance keep every frame closed and clear."""
+    settings = CustomisationSettings(frames_per_task=6, gas_spring_length=(0.09, 0.16), clearance=0.002,
+                                     fixed=("upper_arm_brace_distance", "forearm_brace_distance"),
+                                     regularisation=1e-3)
+    custom = Customisation(model, sym, settings)
+    dims0 = initial_dimensions(model)
+    l0 = np.array(list(dimension_values(dims0).values()))
+    loop0 = Loop(SymbolicDevice(study_device(model, dims0, inertia={}), sym))
+    tasks = {t: joint_trajectory(model, t, 100.0)[1] for t in ("es", "zc", "ar")}
+    q_u, q_v = [], []
+    for q in tasks.values():
+        idx = subsample(len(q), settings.frames_per_task)
+        q_u.append(q[idx])
+        q_v.append(loop0.solve_path(q)[idx])
+    result = custom.solve(np.vstack(q_u), np.vstack(q_v), l0)
+    return custom, result, dims0, tasks, np.vstack(q_u)
+
+
+def test_the_customisation_converges_with_a_small_penalised_closure_error(customised):
+    custom, result, _, _, q_u = customised
+    assert result["success"], result["status"]
+    ev = custom.evaluate(q_u, result["q_v"], result["l"])
+    errors = cut_errors(custom.device, ev["h"])
+    assert errors["upper_arm_brace"]["position"].max() < 2e-3  # well under the study's 5.70 mm
+    assert ev["gaps"].min() > -1e-7  # no collision at the solution
+    assert np.abs(ev["parallel"]).max() < 1e-8  # the four-bar's cranks parallel
+    assert (ev["spring_length"] > 0.09 - 1e-8).all() and (ev["spring_length"] < 0.16 + 1e-8).all()
+    assert result["loop_term"] < 1e-2 * result["distance_term"]
+
+
+def test_the_customised_device_closes_along_every_task_in_range_and_clear(customised, model, sym):
+    custom, result, dims0, tasks, _ = customised
+    device = study_device(model, customised_dimensions(dims0, result["l"]), inertia={})
+    loop = Loop(SymbolicDevice(device, sym))
+    for task, q in tasks.items():
+        frames = q[::4]  # every fourth frame of the task (all frames in the stage's assembly.csv)
+        report = check_assembly(loop, frames)
+        assert report.ok, (task, report.frames[~report.frames["in_range"]])
+        assert report.summary()["max_residual"] < 1e-9
+        ev = custom.evaluate(frames, report.q_v, result["l"])
+        assert ev["gaps"].min() > -1e-6, (task, custom.gap_labels[int(np.argmin(ev["gaps"].min(axis=0)))])
+        assert np.abs(ev["d"][:, 5:7]).max() < 1e-9  # the shoulder axes through GH on the exact closure

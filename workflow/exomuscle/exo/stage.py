@@ -1,0 +1,185 @@
+"""The exoskeleton stage's entry points (workflow/rules/exo.smk): the geometric customisation over the tasks'
+identified kinematics and its checks on every frame, the brace wrenches along each task, the figure.
+
+Artifacts (results/exo/<study>/): dimensions.csv, loop_closure.csv, distances.csv, assembly.csv, device.json,
+customisation.json (the NLP's record), braces.csv, device_on_arm.png.
+"""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from exomuscle.core.io import write_table_csv, write_text_atomic
+from exomuscle.exo.architecture import study_device
+from exomuscle.exo.assembly import check_assembly
+from exomuscle.exo.customisation import Customisation, CustomisationSettings, cut_errors
+from exomuscle.exo.definition import Device
+from exomuscle.exo.dimensions import Alignment, Dimension, dimension_values, initial_dimensions
+from exomuscle.exo.loop import Loop, brace_wrenches
+from exomuscle.exo.proximity import DISTANCES
+from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.model.definition import Model
+from exomuscle.model.symbolic import SymbolicModel
+from exomuscle.ocp.task_data import TaskData
+
+log = logging.getLogger(__name__)
+BRACES = ("upper_arm_brace", "forearm_brace", "four_bar")
+
+
+def subsample(n: int, count: int) -> np.ndarray:
+    """`count` frame indices spread evenly over 0..n−1, both ends included (all frames if count ≥ n)."""
+    return np.unique(np.linspace(0, n - 1, min(count, n)).round().astype(int))
+
+
+def load_tasks(inputs: dict[str, dict], lab_up_axis: str, gravity_m_s2: float) -> tuple[Model, dict[str, TaskData]]:
+    """Each task's identified motion, on one subject model (the customisation fits one subject)."""
+    models = {task: i["model"] for task, i in inputs.items()}
+    if len(set(map(str, models.values()))) != 1:
+        raise ValueError(f"exo.tasks must share one subject to customise one device; their models: {models}")
+    model = Model.from_json(next(iter(models.values())))
+    data = {task: TaskData.from_files(i["kinematics"], i["torques"], i["thorax"], model.coordinate_names, lab_up_axis,
+                                      gravity_m_s2) for task, i in inputs.items()}
+    return model, data
+
+
+def customised_dimensions(dims: dict[str, Dimension], values) -> dict[str, Dimension]:
+    return {n: Dimension(n, float(v), d.ratio, d.measurement, d.unit, d.description)
+            for (n, d), v in zip(dims.items(), values)}
+
+
+def customise(inputs: dict[str, dict], exo_cfg: dict, lab_up_axis: str, gravity_m_s2: float, out: dict) -> dict:
+    """Eq. 5.1 over the subsampled frames of every task together, then every frame checked with the customised
+    device: Newton's exact closure (residual, condition, ranges), collisions and distances on it, and the
+    penalised closure of Eq. 5.1 at the customised l_E (loop_closure.csv). Writes the outputs named in `out`."""
+    model, tasks = load_tasks(inputs, lab_up_axis, gravity_m_s2)
+    settings = CustomisationSettings.from_config(exo_cfg["customisation"])
+    alignment = Alignment.from_config(exo_cfg.get("alignment"))
+    drive = exo_cfg["flexion_drive"]
+    user = SymbolicModel(model)
+    dims0 = initial_dimensions(model, exo_cfg.get("initial_dimensions_m") or None)
+    l0 = np.array(list(dimension_values(dims0).values()))
+    custom = Customisation(model, user, settings, alignment, drive)
+    loop0 = Loop(SymbolicDevice(study_device(model, dims0, alignment, drive, inertia={}), user))
+
+    q_u, q_v0, picked = [], [], {}
+    for task, data in tasks.items():
+        q_v = loop0.solve_path(data.q)
+        picked[task] = subsample(len(data.time), settings.frames_per_task)
+        q_u.append(data.q[picked[task]])
+        q_v0.append(q_v[picked[task]])
+    result = custom.solve(np.vstack(q_u), np.vstack(q_v0), l0)
+    log.info("customisation over %d frames: %s, %d iterations, %.1f s, loop term %.3g, distance term %.4g",
+             result["frames"], result["status"], result["iter_count"], result["wall_s"], result["loop_term"],
+             result["distance_term"])
+    if not result["success"]:
+        log.warning("the customisation did not converge (%s): kept and flagged", result["status"])
+    dims = customised_dimensions(dims0, result["l"])
+    device = study_device(model, dims, alignment, drive)
+    device.to_json(out["device"])
+    loop = Loop(SymbolicDevice(device, user))
+    frame_nlp = custom.frame_solver()
+
+    closure_rows, distance_rows, assembly_rows, statuses = [], [], [], []
+    for task, data in tasks.items():
+        for label, d, lp in (("initial", l0, loop0), ("customised", result["l"], loop)):
+            report = check_assembly(lp, data.q, keep_going=True)
+            ev = custom.evaluate(data.q, report.q_v, d)
+            f = report.frames
+            assembly_rows.append({"task": task, "dimensions": label, "frames": len(f),
+                                  "max_residual": float(f["residual"].max()),
+                                  "condition_min": float(f["condition"].min()),
+                                  "condition_max": float(f["condition"].max()),
+                                  "min_rank": int(f["rank"].min()),
+                                  "frames_out_of_range": int((~f["in_range"]).sum()),
+                                  "frames_not_closed": int((f["residual"] > 1e-9).sum()),
+                                  "yaw_stretch_max": float(ev["stretch"].max()),
+                                  "joints_out_of_range": " ".join(sorted({j for s in f["joints_out_of_range"]
+                                                                          for j in s.split()})),
+                                  "min_gap_mm": 1e3 * float(ev["gaps"].min()),
+                                  "colliding_part": custom.gap_labels[int(np.argmin(ev["gaps"].min(axis=0)))]
+                                  if ev["gaps"].min() < 0 else "",
+                                  "spring_length_min_mm": 1e3 * float(ev["spring_length"].min()),
+                                  "spring_length_max_mm": 1e3 * float(ev["spring_length"].max())})
+            for k in range(len(data.time)):
+                distance_rows.append({"task": task, "frame": k, "time": float(data.time[k]), "dimensions": label,
+                                      "closure": "exact", **{f"{n}_mm": 1e3 * float(v)
+                                                              for n, v in zip(DISTANCES, ev["d"][k])},
+                                      "D_m": float(ev["D"][k])})
+            if label == "customised":
+                exact_q_v = report.q_v
+        # the penalised closure (Eq. 5.1's q_v) on every frame at the customised dimensions
+        q_pen = np.empty_like(exact_q_v)
+        for k in range(len(data.time)):
+            q_pen[k], status = frame_nlp(data.q[k], result["l"], exact_q_v[k])
+            statuses.append(status)
+        ev = custom.evaluate(data.q, q_pen, result["l"])
+        errors = cut_errors(custom.device, ev["h"])
+        in_nlp = np.isin(np.arange(len(data.time)), picked[task])
+        for k in range(len(data.time)):
+            for brace in BRACES:
+                e = errors[brace]
+                closure_rows.append({"task": task, "frame": k, "time": float(data.time[k]), "brace": brace,
+                                     "error_mm": 1e3 * float(e["position"][k]),
+                                     "error_deg": float(np.rad2deg(e["orientation"][k])),
+                                     "in_customisation": bool(in_nlp[k])})
+            distance_rows.append({"task": task, "frame": k, "time": float(data.time[k]), "dimensions": "customised",
+                                  "closure": "penalised", **{f"{n}_mm": 1e3 * float(v)
+                                                             for n, v in zip(DISTANCES, ev["d"][k])},
+                                  "D_m": float(ev["D"][k])})
+
+    write_table_csv(out["dimensions"], pd.DataFrame(
+        [{"name": n, "unit": d.unit, "initial_m": d0.value if d.unit == "m" else np.nan,
+          "customised_m": d.value if d.unit == "m" else np.nan,
+          "initial_rad": d0.value if d.unit == "rad" else np.nan,
+          "customised_rad": d.value if d.unit == "rad" else np.nan,
+          "ratio": d0.ratio, "measurement": d0.measurement, "fixed": n in settings.fixed}
+         for (n, d0), d in zip(dims0.items(), dims.values())]))
+    write_table_csv(out["loop_closure"], pd.DataFrame(closure_rows))
+    write_table_csv(out["distances"], pd.DataFrame(distance_rows))
+    write_table_csv(out["assembly"], pd.DataFrame(assembly_rows))
+    record = {k: v for k, v in result.items() if k not in ("l", "q_v")}
+    record["frames_per_task"] = {t: [int(i) for i in idx] for t, idx in picked.items()}
+    record["frame_solves"] = {s: statuses.count(s) for s in sorted(set(statuses))}
+    record["settings"] = {"p_loop": settings.p_loop, "p_dist": settings.p_dist, "alpha": list(settings.alpha),
+                          "regularisation": settings.regularisation, "fixed": list(settings.fixed)}
+    write_text_atomic(out["record"], json.dumps(record, indent=1) + "\n")
+    return record
+
+
+def braces(device_json: str, inputs: dict[str, dict], lab_up_axis: str, gravity_m_s2: float, out_csv: str) -> pd.DataFrame:
+    """The wrench each brace applies to the user along each task (motors off, springs at their defaults: the
+    device's weight and inertia only), in the segment's frame at the cut point: the multipliers of loop.py."""
+    model, tasks = load_tasks(inputs, lab_up_axis, gravity_m_s2)
+    device = Device.from_json(device_json)
+    loop = Loop(SymbolicDevice(device, SymbolicModel(model)))
+    rows = []
+    for task, data in tasks.items():
+        state = loop.kinematics(data.q, data.qd, data.qdd)
+        forces = loop.device_forces(state, data.gravity)
+        for brace, w in brace_wrenches(device, forces["lambda"]).items():
+            for k in range(len(data.time)):
+                rows.append({"task": task, "frame": k, "time": float(data.time[k]), "brace": brace,
+                             "fx_n": w[k, 0], "fy_n": w[k, 1], "fz_n": w[k, 2],
+                             "mx_nm": w[k, 3], "my_nm": w[k, 4], "mz_nm": w[k, 5],
+                             "force_n": float(np.linalg.norm(w[k, :3])), "moment_nm": float(np.linalg.norm(w[k, 3:]))})
+    df = pd.DataFrame(rows)
+    write_table_csv(out_csv, df)
+    return df
+
+
+def task_inputs(named, tasks) -> dict[str, dict]:
+    """The rules' <task>_<kind> inputs back as task -> {kinematics, torques, thorax, model}."""
+    kinds = ("kinematics", "torques", "thorax", "model")
+    return {t: {k: str(named[f"{t}_{k}"]) for k in kinds} for t in tasks}
+
+
+def figure(device_json: str, inputs: dict[str, dict], lab_up_axis: str, gravity_m_s2: float, frames_per_task: int,
+           path: str) -> None:
+    from exomuscle.exo.figure import device_on_arm
+
+    model, tasks = load_tasks(inputs, lab_up_axis, gravity_m_s2)
+    device_on_arm(model, Device.from_json(device_json), {t: d.q for t, d in tasks.items()}, frames_per_task, path)
