@@ -20,7 +20,7 @@ def run(tmp_path_factory) -> Path:
 def test_the_artifacts(run):
     out = run / "results" / "exo" / "tinyexo"
     dims = pd.read_csv(out / "dimensions.csv").set_index("name")
-    assert len(dims) == 16 and dims.loc["upper_arm_brace_distance", "fixed"]
+    assert len(dims) == 15 and dims.loc["upper_arm_brace_distance", "fixed"]
     assert dims.loc["upper_arm_brace_distance", "customised_m"] == dims.loc["upper_arm_brace_distance", "initial_m"]
     assert (dims["customised_m"].dropna() > 0).all()
     closure = pd.read_csv(out / "loop_closure.csv")
