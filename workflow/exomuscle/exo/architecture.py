@@ -169,11 +169,15 @@ def parametric_device(model: Model, values: dict, alignment: Alignment | None = 
     """The same device with its dimensions as CasADi symbols (name -> SX scalar): every joint location, cut point
     and spring anchor is then an SX expression of them (axes, ranges and topology do not depend on them), so the
     geometric customisation differentiates the loop residual with respect to the dimensions too. No inertia.
-    Returns the device and its anchors (link -> named global points, SX), the collision model's geometry."""
+    Returns the device and its anchor points (link -> name -> location in the link's frame, a (start, end) pair
+    for a segment), the collision model's geometry, with the links' reference origins (global)."""
     b, cuts, motors, springs, gas = _assemble(model, values, alignment or Alignment(), flexion_drive, True)
     device = Device("study_exoskeleton_parametric", tuple(b.joints), {}, cuts, motors, springs, (gas,),
                     tuple(map(float, model.neutral)), {"flexion_drive": flexion_drive})
-    return device, b.anchors
+    local = {link: {name: (tuple(x - b.origins[link] for x in v) if isinstance(v, tuple) else v - b.origins[link])
+                    for name, v in named.items()}
+             for link, named in b.anchors.items() if not link.startswith("_")}
+    return device, {"anchors": local, "origins": dict(b.origins)}
 
 
 def _assemble(model: Model, d: dict, alignment: Alignment, flexion_drive: str, symbolic: bool):
