@@ -19,6 +19,7 @@ include: "workflow/rules/weights.smk"
 include: "workflow/rules/tasks.smk"
 include: "workflow/rules/moco.smk"
 include: "workflow/rules/emg.smk"
+include: "workflow/rules/exo.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -33,6 +34,7 @@ rule all:
         forces_outputs(),
         moco_outputs() if MOCO["enabled"] else [],
         emg_outputs(),
+        exo_outputs() if exo_in_all() else [],
         report_figures(),
         published_outputs(),
     default_target: True
@@ -42,7 +44,8 @@ rule all:
 # `snakemake rsm` (the weight calibration), `snakemake ga` (the NSGA-II search), `snakemake weights` (the
 # weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks),
 # `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse), `snakemake emg` (the box lift's
-# muscle forces against its EMG, whatever emg.enabled says).
+# muscle forces against its EMG, whatever emg.enabled says), `snakemake exo` (the exoskeleton customised to the
+# subject, its loop closure, distances, brace wrenches and figure).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -88,3 +91,8 @@ rule moco:
 rule emg:
     input:
         emg_target,
+
+
+rule exo:
+    input:
+        exo_outputs(),
