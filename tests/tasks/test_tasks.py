@@ -50,6 +50,16 @@ def test_triceps_force_while_the_muscles_flex_the_elbow():
     assert out["flexion_time_fraction"] == pytest.approx(0.625)
 
 
+def test_rrms_fm_hand_computed():
+    """Eq. 4.17: a constant 10 % of F_max is 10 %; a sine of amplitude A over whole periods is A/√2 / F_max."""
+    from exomuscle.ocp.study_models import rrms_fm_pct
+
+    t = np.linspace(0, 1, 400, endpoint=False)
+    forces = np.vstack([np.full_like(t, 62.4), 200.0 * np.abs(np.sin(2 * np.pi * 3 * t))])
+    np.testing.assert_allclose(rrms_fm_pct(forces, [624.0, 1000.0]), [10.0, 100 * 200 / np.sqrt(2) / 1000],
+                               rtol=1e-12)
+
+
 # --- the moments from a solve's tables ---------------------------------------------------------------------------
 def test_acting_control_collocation_and_interval():
     states = pd.DataFrame({"time": [0.0, 0.1, 0.2, 0.3, 0.4]})

@@ -209,12 +209,20 @@ class StudyModel:
         tau_id = sol.ocp.sample["tau"][:, self.elbow]
         F = sol.trajectory.controls["F_M"]
         rrmse_q = 100 * np.sqrt(np.mean((tau_id - tau_muscles) ** 2)) / np.sqrt(np.mean(tau_id**2))
-        rrms = {m: float(100 * np.sqrt(np.mean(F[k] ** 2)) / self.fmax[k]) for k, m in enumerate(MUSCLES)}
+        rrms = dict(zip(MUSCLES, rrms_fm_pct(F, self.fmax).tolist()))
         rough = dict(zip(MUSCLES, roughness(F, sol.ocp.grid.control_times).tolist()))
         active = [rough[m] for m in MUSCLES if rrms[m] > ACTIVE_RRMS_FM_PCT]
         return {"rrmse_q_pct": float(rrmse_q), "rrms_fm_pct": rrms, "force_roughness": rough,
                 "force_roughness_max_active": max(active) if active else None,
                 "muscle_elbow_torque_roughness": roughness(tau_muscles, sol.ocp.grid.t_points)}
+
+
+def rrms_fm_pct(forces: np.ndarray, fmax: np.ndarray) -> np.ndarray:
+    """rRMS_FM (Eq. 4.17, %): each muscle's RMS force over its control samples (rows: muscles) relative to its
+    peak isometric force. The samples are the collocation points, the same in every interval, so their plain mean
+    weighs every interval alike."""
+    forces = np.atleast_2d(np.asarray(forces, dtype=float))
+    return 100.0 * np.sqrt(np.mean(forces**2, axis=1)) / np.asarray(fmax, dtype=float)
 
 
 def prepare_ocp(model: Model, data: TaskData, settings: OCPSettings) -> OCP:
