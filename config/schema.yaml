@@ -635,6 +635,11 @@ properties:
               rmse_traj_mm: {description: "RMSE_traj (mm) that is tracking enough: 0.1 mm, an order below the study's optimum (0.75 mm) and the markers' accuracy.", type: [number, "null"], exclusiveMinimum: 0, default: 0.1}
               iter: {description: Iterations that are few enough (none by default).,  type: [number, "null"], exclusiveMinimum: 0, default: null}
               rrmse_q_pct: {description: "rRMSE_Q (%) that is close enough to inverse dynamics: 1 %, below the study's 3.5-4.6 % at its optimum.", type: [number, "null"], exclusiveMinimum: 0, default: 1.0}
+          narrow_to_decades:
+            description: Once a search's optimum sits inside its space, each ratio factor wider than this many decades halves around the optimum (never below it) for one more iteration, until every factor is this narrow; null stops at the first space that holds the optimum. A quadratic over the initial four decades misses the responses between its levels by 10-20 % at the optimum (config/README.md).
+            type: [number, "null"]
+            exclusiveMinimum: 0
+            default: 1.0
           limits:
             description: Per ratio factor, the decades [low, high] its space may never leave; a search whose next space would is stopped, unconverged, with the reason (a guard against a response that improves without end as a ratio falls, e.g. RMSE_traj reaching 6e-5 mm at p_Q/p_T = 1e-12 on the real-data study).
             type: object

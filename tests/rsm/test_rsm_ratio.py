@@ -23,7 +23,7 @@ SCALES = {"rmse_traj_mm": "log10", "iter": "linear", "rrmse_q_pct": "log10"}
 NO_TARGETS = {"rmse_traj_mm": None, "iter": None, "rrmse_q_pct": None}
 CFG = {"n_center": 5, "max_iterations": 4, "desirability": DESIRABILITY,
        "ratio": {"p_T": P_T, "r_Q": [-8.0, -4.0], "levels": 5, "scales": SCALES, "targets": NO_TARGETS,
-                 "limits": {"r_Q": [-20.0, 10.0], "r_Mu": [-30.0, 10.0]}}}
+                 "limits": {"r_Q": [-20.0, 10.0], "r_Mu": [-30.0, 10.0]}, "narrow_to_decades": None}}
 
 
 # --- the coding --------------------------------------------------------------------------------------------
@@ -257,6 +257,27 @@ def test_a_target_moves_the_optimum_to_where_the_response_is_good_enough(tmp_pat
     r_target = -6.0 + math.log10(0.1 / 0.95) / 0.6
     assert r_target < r_true and d["optimum"]["actual"]["r_Q"] == pytest.approx(r_true, abs=1e-4)
     assert d["converged"]
+
+
+def test_the_space_narrows_around_an_inside_optimum_down_to_its_width():
+    space = {"r_Q": (-8.0, -4.0), "r_Mu": (-13.0, -11.0)}
+    new, why = ratio.narrowed(space, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0)
+    assert new == {"r_Q": (-8.0, -6.0), "r_Mu": (-12.0, -11.0)}  # halved, centred, kept inside the old bounds
+    assert set(why) == {"r_Q", "r_Mu"} and "narrowed to [-8, -6]" in why["r_Q"]
+    new, _ = ratio.narrowed(new, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0)
+    assert new == {"r_Q": pytest.approx((-7.8, -6.8)), "r_Mu": (-12.0, -11.0)}
+    assert ratio.narrowed(new, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0) == (new, {})  # every factor one decade wide
+    assert ratio.narrowed(space, {"r_Q": -7.3, "r_Mu": -11.1}, None) == (space, {})
+
+
+def test_an_inside_optimum_narrows_the_next_space_instead_of_converging(tmp_path, no_figures):
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"}, narrow_to_decades=1.0))
+    d = ratio_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg=cfg)
+    r_opt = d["optimum"]["actual"]["r_Q"]
+    assert not d["converged"] and not d["final"] and "narrows around it" in d["reason"]
+    low, high = d["next_space"]["r_Q"]
+    assert high - low == pytest.approx(2.0) and low <= r_opt <= high and -8.0 <= low and high <= -4.0
 
 
 def test_a_space_that_would_leave_its_limits_stops_unconverged(tmp_path, no_figures):

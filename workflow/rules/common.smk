@@ -214,7 +214,8 @@ def rsm_params(variant, parametrisation="weights"):
 
         ratio = {"p_T": q["p_T"], "scales": {k: q["scales"][k] for k in responses_of(variant)},
                  "targets": {k: q["targets"][k] for k in responses_of(variant)},
-                 "limits": {f: q["limits"][f] for f in factors_of(variant)}}
+                 "limits": {f: q["limits"][f] for f in factors_of(variant)},
+                 "narrow_to_decades": q["narrow_to_decades"]}
         if variant == vocab.ARM_ONLY:
             ratio = dict(ratio, r_Q=q["r_Q"], levels=q["levels"])
         return {"n_center": r["n_center"], "max_iterations": r["max_iterations"], "desirability": desirability,

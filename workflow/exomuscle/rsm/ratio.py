@@ -99,3 +99,24 @@ def solved_points(variant: str, levels: int) -> int:
     """Points one iteration solves: the non-centre points and one centre point."""
     coded = doe.line(levels, 1) if design_kind(variant) == "line" else doe.face_centred_ccd(len(factors_of(variant)), 1)
     return len(coded)
+
+
+def narrowed(space: Mapping[str, tuple[float, float]], optimum: Mapping[str, float],
+             min_width: float | None) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
+    """Once the optimum sits inside the space, the space narrows around it: each factor wider than `min_width`
+    decades halves (never below `min_width`), centred on the optimum and kept inside the old bounds. A quadratic
+    over four decades of a ratio cannot follow a response between its three levels (the verification misses by
+    10-20 % there); over one decade it can. Returns the new space and the reason per factor that narrowed."""
+    new, reasons = {f: tuple(b) for f, b in space.items()}, {}
+    if min_width is None:
+        return new, reasons
+    for f, (low, high) in space.items():
+        width = high - low
+        if width <= min_width + 1e-12:
+            continue
+        half = max(width / 2.0, min_width) / 2.0
+        centre = min(max(optimum[f], low + half), high - half)
+        new[f] = (centre - half, centre + half)
+        reasons[f] = (f"optimum inside [{low:.3g}, {high:.3g}] at {optimum[f]:.3g}: narrowed to "
+                      f"[{new[f][0]:.3g}, {new[f][1]:.3g}] around it (rsm.ratio.narrow_to_decades {min_width:g})")
+    return new, reasons

@@ -257,6 +257,11 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                                           scope=rsm_cfg["desirability"]["scope"],
                                           shift=ratio.SHIFT_DECADES if by_ratio else None)
     converged = all(tuple(new_space[f]) == tuple(space[f]) for f in space)
+    narrowing = {}
+    if converged and by_ratio:
+        new_space, narrowing = ratio.narrowed(space, optimum.actual, rsm_cfg["ratio"]["narrow_to_decades"])
+        reasons = {**reasons, **narrowing}
+        converged = not narrowing
     last = iteration + 1 >= rsm_cfg["max_iterations"]
     breaches = _limit_breaches(space, new_space, rsm_cfg["ratio"]["limits"]) if by_ratio else {}
     met = "".join(f"; {r} meets its target ({specs[r].target:g}) at every run: d = 1 everywhere"
@@ -267,6 +272,8 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
         why = "; ".join(breaches.values()) + ": stopped unconverged"
     elif last:
         why = f"max_iterations ({rsm_cfg['max_iterations']}) reached before convergence"
+    elif narrowing:
+        why = "the optimum sits inside the space: it narrows around it, next iteration"
     else:
         why = "a factor's optimum sits at a bound: next iteration"
     decision = Decision(
