@@ -31,6 +31,16 @@ import pandas as pd
 from scipy.signal import butter, sosfiltfilt
 
 
+def settings_from_kwargs(cls, kwargs: dict, what: str):
+    """A settings dataclass from keyword arguments (a config section); an unknown key is an error naming the known
+    ones."""
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(kwargs) - known)
+    if unknown:
+        raise TypeError(f"unknown {what} setting(s) {unknown}; known: {sorted(known)}")
+    return cls(**kwargs)
+
+
 @dataclass(frozen=True)
 class EnvelopeSettings:
     band_low_hz: float = 20.0        # band-pass lower edge (movement artefact below)
@@ -54,12 +64,7 @@ class EnvelopeSettings:
 
     @classmethod
     def from_kwargs(cls, **kwargs) -> EnvelopeSettings:
-        """Settings from keyword arguments (a config section); an unknown key is an error naming the known ones."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(kwargs) - known)
-        if unknown:
-            raise TypeError(f"unknown envelope setting(s) {unknown}; known: {sorted(known)}")
-        return cls(**kwargs)
+        return settings_from_kwargs(cls, kwargs, "envelope")
 
     def band_hz(self, rate_hz: float) -> tuple[float, float]:
         """The band-pass edges used at this sampling rate (upper edge clipped below Nyquist)."""

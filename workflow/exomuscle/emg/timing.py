@@ -14,12 +14,12 @@ below half the peak go undetected; lower `threshold` to see them, at the cost of
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from exomuscle.emg.envelope import normalised
+from exomuscle.emg.envelope import normalised, settings_from_kwargs
 
 # Muscle groups whose summed model forces face one surface-EMG channel (names: exomuscle.muscles.definition).
 MUSCLE_GROUPS = {"biceps": ("BIClong", "BICshort"), "triceps": ("TRIlong", "TRIlat", "TRImed")}
@@ -39,11 +39,7 @@ class OnOffSettings:
 
     @classmethod
     def from_kwargs(cls, **kwargs) -> OnOffSettings:
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(kwargs) - known)
-        if unknown:
-            raise TypeError(f"unknown on/off setting(s) {unknown}; known: {sorted(known)}")
-        return cls(**kwargs)
+        return settings_from_kwargs(cls, kwargs, "on/off")
 
 
 @dataclass
