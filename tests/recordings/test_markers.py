@@ -374,6 +374,10 @@ def test_real_c3d_cut_to_100_kb_is_refused(data_root, tmp_path):
     cut.write_bytes((data_root / "motion/bioptim_exo_wu_adl/martin_dynamique.c3d").read_bytes()[:100_000])
     with pytest.raises(MarkerFileError, match="holds 271 of the 837 frames its header declares"):
         read_markers(cut)
+    from exomuscle.recordings.analogs import read_analogs
+
+    with pytest.raises(MarkerFileError, match="holds 271 of the 837 frames"):  # its analog channels too
+        read_analogs(cut)
 
 
 @pytest.mark.shared

@@ -16,10 +16,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import ezc3d
 import numpy as np
 
-from exomuscle.recordings.markers import MarkerFileError, _existing, refuse_duplicates, window_mask
+from exomuscle.recordings.markers import MarkerFileError, _existing, open_c3d, refuse_duplicates, window_mask
 
 
 
@@ -91,10 +90,7 @@ class AnalogData:
 def read_analogs(path: str | Path, channels: Sequence[str] | None = None) -> AnalogData:
     """The analog channels of a C3D (all, or the named ones: full labels or the name before the '.')."""
     path = _existing(path)
-    try:
-        c3d = ezc3d.c3d(str(path))
-    except Exception as exc:  # ezc3d raises bare RuntimeError/IOError for corrupt files
-        raise MarkerFileError(f"{path}: not a readable C3D file ({exc})") from exc
+    c3d = open_c3d(path)
     analog = c3d["parameters"]["ANALOG"]
     values = np.asarray(c3d["data"]["analogs"], dtype=float)[0].T  # (1, channels, samples) -> (samples, channels)
     n_samples, n_channels = values.shape

@@ -133,25 +133,32 @@ def c3d_declared_frames(path: str | Path) -> int | None:
     return last - first + 1
 
 
+def open_c3d(path: Path, *, allow_truncated: bool = False):
+    """The parsed C3D (ezc3d), refused when it holds fewer frames than its own header declares unless
+    allow_truncated (then a warning): one check for its markers and its analog channels alike."""
+    try:
+        c3d = ezc3d.c3d(str(path))
+    except Exception as exc:  # ezc3d raises bare RuntimeError/IOError for corrupt files
+        raise MarkerFileError(f"{path}: not a readable C3D file ({exc})") from exc
+    held, declared = c3d["data"]["points"].shape[2], c3d_declared_frames(path)
+    if declared is not None and held < declared:
+        message = (f"{path}: holds {held} of the {declared} frames its header declares "
+                   f"(truncated or corrupt; the last {declared - held} are missing)")
+        if not allow_truncated:
+            raise MarkerFileError(message)
+        warnings.warn(message + "; keeping the frames present", stacklevel=3)
+    return c3d
+
+
 def read_c3d(path: str | Path, *, units: str | None = None, allow_truncated: bool = False) -> MarkerData:
     """Read the POINT data of a C3D; negative residual or an all-zero point means missing.
 
     A file holding fewer frames than its header declares (cut short in a copy or a transfer) is an error unless
     allow_truncated, which warns and keeps the frames present."""
     path = _existing(path)
-    try:
-        c3d = ezc3d.c3d(str(path))
-    except Exception as exc:  # ezc3d raises bare RuntimeError/IOError for corrupt files
-        raise MarkerFileError(f"{path}: not a readable C3D file ({exc})") from exc
+    c3d = open_c3d(path, allow_truncated=allow_truncated)
     point = c3d["parameters"]["POINT"]
     points = c3d["data"]["points"]
-    declared_frames = c3d_declared_frames(path)
-    if declared_frames is not None and points.shape[2] < declared_frames:
-        message = (f"{path}: holds {points.shape[2]} of the {declared_frames} frames its header declares "
-                   f"(truncated or corrupt; the last {declared_frames - points.shape[2]} are missing)")
-        if not allow_truncated:
-            raise MarkerFileError(message)
-        warnings.warn(message + "; keeping the frames present", stacklevel=2)
     names = _c3d_labels(point, points.shape[1], path)
     raw = np.transpose(points[:3], (2, 1, 0)).astype(float)
     residuals = c3d["data"]["meta_points"]["residuals"][0].T
