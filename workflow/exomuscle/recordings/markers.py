@@ -51,6 +51,10 @@ class MarkerFileError(ValueError):
     """A marker recording that cannot be used as it is; the message names the file."""
 
 
+class MarkerUnitError(MarkerFileError):
+    """The recording's distances are implausible in its declared (or given) unit."""
+
+
 class MarkerGapWarning(UserWarning):
     """A marker gap left missing (too long, or at an end of the recording)."""
 
@@ -103,15 +107,18 @@ class MarkerData:
         return replace(self, names=list(names), xyz=self.xyz[:, index, :])
 
 
-def read_markers(path: str | Path, *, units: str | None = None) -> MarkerData:
-    """Read a .c3d, .trc or Vicon .csv recording, chosen by the file suffix."""
+def read_markers(path: str | Path, *, units: str | None = None, check_unit: bool = True) -> MarkerData:
+    """Read a .c3d, .trc or Vicon .csv recording, chosen by the file suffix.
+
+    check_unit=False leaves out the check of the unit's plausibility (MarkerUnitError), for a caller that checks
+    the segment lengths with the marker set (recordings.segment_lengths) and can say more."""
     path = Path(path)
     reader = _READERS.get(path.suffix.lower())
     if reader is None:
         raise MarkerFileError(
             f"{path}: unsupported marker file type {path.suffix!r}; expected one of {', '.join(_READERS)}"
         )
-    return reader(path, units=units)
+    return reader(path, units=units, check_unit=check_unit)
 
 
 def c3d_declared_frames(path: str | Path) -> int | None:
@@ -150,7 +157,8 @@ def open_c3d(path: Path, *, allow_truncated: bool = False):
     return c3d
 
 
-def read_c3d(path: str | Path, *, units: str | None = None, allow_truncated: bool = False) -> MarkerData:
+def read_c3d(path: str | Path, *, units: str | None = None, allow_truncated: bool = False,
+             check_unit: bool = True) -> MarkerData:
     """Read the POINT data of a C3D; negative residual or an all-zero point means missing.
 
     A file holding fewer frames than its header declares (cut short in a copy or a transfer) is an error unless
@@ -167,11 +175,11 @@ def read_c3d(path: str | Path, *, units: str | None = None, allow_truncated: boo
     unit_values = point["UNITS"]["value"] if "UNITS" in point else []
     declared = unit_values[0] if unit_values else None
     time = (c3d["header"]["points"]["first_frame"] + np.arange(raw.shape[0])) / rate
-    return _finish(names, time, raw, rate, path, declared, units, "POINT:UNITS")
+    return _finish(names, time, raw, rate, path, declared, units, "POINT:UNITS", check_unit)
 
 
 def read_trc(
-    path: str | Path, *, units: str | None = None, allow_truncated: bool = False
+    path: str | Path, *, units: str | None = None, allow_truncated: bool = False, check_unit: bool = True
 ) -> MarkerData:
     """Read a TRC (PathFileType 4), tab- or comma-separated; blank cells are missing.
 
@@ -205,10 +213,10 @@ def read_trc(
         warnings.warn(message + "; keeping the rows present", stacklevel=2)
     time = values[:, 1]
     raw = values[:, 2:].reshape(len(rows), n_markers, 3)
-    return _finish(names, time, raw, rate, path, header.get("Units"), units, "Units header")
+    return _finish(names, time, raw, rate, path, header.get("Units"), units, "Units header", check_unit)
 
 
-def read_vicon_csv(path: str | Path, *, units: str | None = None) -> MarkerData:
+def read_vicon_csv(path: str | Path, *, units: str | None = None, check_unit: bool = True) -> MarkerData:
     """Read the "Trajectories" section of a Vicon Nexus CSV export (it ends at the first blank line)."""
     path = _existing(path)
     lines = _read_lines(path)
@@ -227,7 +235,7 @@ def read_vicon_csv(path: str | Path, *, units: str | None = None) -> MarkerData:
     values = _parse_rows(rows, ["Frame", "Sub Frame"], names, path)
     time = (values[:, 0] - 1) / rate
     raw = values[:, 2:].reshape(len(rows), len(names), 3)
-    return _finish(names, time, raw, rate, path, declared, units, "units row")
+    return _finish(names, time, raw, rate, path, declared, units, "units row", check_unit)
 
 
 def require_markers(data: MarkerData, required: Sequence[str]) -> None:
@@ -408,6 +416,7 @@ def _finish(
     declared: str | None,
     override: str | None,
     unit_origin: str,
+    check_unit: bool = True,
 ) -> MarkerData:
     """Scale to metres, then check what every reader must guarantee."""
     if not np.isfinite(rate) or rate <= 0:
@@ -416,7 +425,8 @@ def _finish(
         raise MarkerFileError(f"{path}: no data rows")
     unit = _resolve_unit(declared, override, path, unit_origin)
     xyz = raw * UNIT_SCALE[unit]
-    _check_unit_plausible(xyz, unit, path)
+    if check_unit:
+        _check_unit_plausible(xyz, unit, path)
     return MarkerData(names=names, time=time, xyz=xyz, rate_hz=rate, source=str(path))
 
 
@@ -444,7 +454,7 @@ def _check_unit_plausible(xyz: np.ndarray, unit: str, path: Path) -> None:
         if candidates
         else "no unit gives a plausible size; check the file"
     )
-    raise MarkerFileError(
+    raise MarkerUnitError(
         f"{path}: the unit looks wrong: read as {unit!r}, the median inter-marker distance is "
         f"{distance:.3g} m (plausible: {low:g}-{high:g} m); {advice}"
     )

@@ -11,8 +11,9 @@ import pandas as pd
 from exomuscle.core.io import write_mot, write_table_csv, write_trc
 from exomuscle.model.definition import load_skeleton
 from exomuscle.model.scaling import Subject
-from exomuscle.recordings.markers import MarkerData, read_markers
+from exomuscle.recordings.markers import MarkerData, MarkerUnitError, read_markers
 from exomuscle.recordings.markerset import add_virtual_markers, load_markerset
+from exomuscle.recordings.segment_lengths import check_segment_lengths
 from exomuscle.recordings.synthetic import SyntheticSettings, synthesize, synthetic_trial_index_of
 
 log = logging.getLogger(__name__)
@@ -45,8 +46,21 @@ def write_synthetic_trial(trial: str, subject_cfg: dict, synthetic_cfg: dict, ou
 
 def read_trial(path: str | Path, window_s=None, units: str | None = None,
                markerset: dict | None = None) -> MarkerData:
-    """A recording in metres, cut to its configured window, with the marker set's virtual markers added."""
-    data = read_markers(path, units=units)
-    if window_s:
-        data = data.window(*window_s)
+    """A recording in metres, cut to its configured window, with the marker set's virtual markers added.
+
+    With a marker set, the segment lengths its markers imply are checked (a wrong unit names the segment and the
+    length found); that message replaces the reader's coarser one on inter-marker distances when both fire."""
+    try:
+        data = read_markers(path, units=units)
+    except MarkerUnitError:
+        if markerset:
+            check_segment_lengths(_windowed(read_markers(path, units=units, check_unit=False), window_s), markerset)
+        raise
+    data = _windowed(data, window_s)
+    if markerset:
+        check_segment_lengths(data, markerset)
     return add_virtual_markers(data, markerset) if markerset else data
+
+
+def _windowed(data: MarkerData, window_s) -> MarkerData:
+    return data.window(*window_s) if window_s else data
