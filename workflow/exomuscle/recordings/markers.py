@@ -24,6 +24,9 @@ UNIT_SCALE = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
 # Median inter-marker distance (m) a real marker set can have; outside it the declared unit is wrong.
 PLAUSIBLE_DISTANCE_M = (0.005, 50.0)
 _TYPICAL_DISTANCE_M = 0.3
+# No laboratory is larger: a coordinate beyond it (or infinite) is a corrupt sample, not a position. The public
+# recordings in ../shared/motion stay within 3.2 m; random bytes read as floats reach 1e35.
+PLAUSIBLE_COORDINATE_M = 100.0
 _TIME_TOL_S = 1e-9
 
 
@@ -425,9 +428,25 @@ def _finish(
         raise MarkerFileError(f"{path}: no data rows")
     unit = _resolve_unit(declared, override, path, unit_origin)
     xyz = raw * UNIT_SCALE[unit]
+    _refuse_corrupt_samples(xyz, names, time, path)
     if check_unit:
         _check_unit_plausible(xyz, unit, path)
     return MarkerData(names=names, time=time, xyz=xyz, rate_hz=rate, source=str(path))
+
+
+def _refuse_corrupt_samples(xyz: np.ndarray, names: list[str], time: np.ndarray, path: Path) -> None:
+    """Infinite coordinates, or coordinates beyond PLAUSIBLE_COORDINATE_M, are corrupt data (a damaged data block
+    reads as floats of any size): an error naming the file, how many, and the first marker, frame and value."""
+    with np.errstate(invalid="ignore"):
+        bad = np.isinf(xyz) | (np.abs(xyz) > PLAUSIBLE_COORDINATE_M)
+    if not bad.any():
+        return
+    frame, marker, axis = (int(i[0]) for i in np.nonzero(bad))
+    frames = np.flatnonzero(bad.any(axis=(1, 2)))
+    raise MarkerFileError(
+        f"{path}: corrupt marker data: {int(bad.sum())} coordinates in {frames.size} frames are infinite or beyond "
+        f"±{PLAUSIBLE_COORDINATE_M:g} m (first: marker {names[marker]}, frame {frame} at t {time[frame]:.3f} s, "
+        f"{_AXES[axis]} = {xyz[frame, marker, axis]:.3g} m); the file is damaged")
 
 
 def _resolve_unit(declared: str | None, override: str | None, path: Path, origin: str) -> str:
