@@ -85,3 +85,14 @@ def test_a_small_but_plausible_arm_passes(markerset, static):
                                           (3.0, "check the recording's unit")])
 def test_unit_mixup_words(scale, words):
     assert words in unit_mixup(scale)
+
+
+def test_millimetres_read_as_metres_name_the_segment_not_corruption(tmp_path, markerset, static):
+    # A thousand times too large: the reader's unit check fires, then the segment check says which segment.
+    path = tmp_path / "static_big.trc"
+    write_trc(path, static, units="mm")
+    path.write_text(path.read_text().replace("\tmm\t", "\tm\t", 1))
+    with pytest.raises(MarkerFileError, match=r"static_big\.trc: implausible clavicle length 1\d\d(\.\d+)? m .*"
+                                              r"1000 times too large: a recording in millimetres read as metres\? "
+                                              r"give its units as 'mm'"):
+        read_trial(path, markerset=markerset)

@@ -25,8 +25,11 @@ UNIT_SCALE = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
 PLAUSIBLE_DISTANCE_M = (0.005, 50.0)
 _TYPICAL_DISTANCE_M = 0.3
 # No laboratory is larger: a coordinate beyond it (or infinite) is a corrupt sample, not a position. The public
-# recordings in ../shared/motion stay within 3.2 m; random bytes read as floats reach 1e35.
+# recordings in ../shared/motion stay within 3.2 m; random bytes read as floats reach 1e35. A recording read in
+# the wrong unit (its median inter-marker distance far from 0.3 m) is a unit error, so the bound grows with
+# CORRUPT_DISTANCE_RATIO times that distance.
 PLAUSIBLE_COORDINATE_M = 100.0
+CORRUPT_DISTANCE_RATIO = 1000.0
 _TIME_TOL_S = 1e-9
 
 
@@ -428,24 +431,26 @@ def _finish(
         raise MarkerFileError(f"{path}: no data rows")
     unit = _resolve_unit(declared, override, path, unit_origin)
     xyz = raw * UNIT_SCALE[unit]
-    _refuse_corrupt_samples(xyz, names, time, path)
     if check_unit:
         _check_unit_plausible(xyz, unit, path)
+    _refuse_corrupt_samples(xyz, names, time, path)
     return MarkerData(names=names, time=time, xyz=xyz, rate_hz=rate, source=str(path))
 
 
 def _refuse_corrupt_samples(xyz: np.ndarray, names: list[str], time: np.ndarray, path: Path) -> None:
     """Infinite coordinates, or coordinates beyond PLAUSIBLE_COORDINATE_M, are corrupt data (a damaged data block
-    reads as floats of any size): an error naming the file, how many, and the first marker, frame and value."""
+    reads as floats of any size): an error naming the file, how many, and the first marker, frame and value. The
+    bound is CORRUPT_DISTANCE_RATIO x the median inter-marker distance when that is larger (a unit error)."""
+    bound = max(PLAUSIBLE_COORDINATE_M, CORRUPT_DISTANCE_RATIO * (_median_marker_distance(xyz) or 0.0))
     with np.errstate(invalid="ignore"):
-        bad = np.isinf(xyz) | (np.abs(xyz) > PLAUSIBLE_COORDINATE_M)
+        bad = np.isinf(xyz) | (np.abs(xyz) > bound)
     if not bad.any():
         return
     frame, marker, axis = (int(i[0]) for i in np.nonzero(bad))
     frames = np.flatnonzero(bad.any(axis=(1, 2)))
     raise MarkerFileError(
         f"{path}: corrupt marker data: {int(bad.sum())} coordinates in {frames.size} frames are infinite or beyond "
-        f"±{PLAUSIBLE_COORDINATE_M:g} m (first: marker {names[marker]}, frame {frame} at t {time[frame]:.3f} s, "
+        f"±{bound:.3g} m (first: marker {names[marker]}, frame {frame} at t {time[frame]:.3f} s, "
         f"{_AXES[axis]} = {xyz[frame, marker, axis]:.3g} m); the file is damaged")
 
 
