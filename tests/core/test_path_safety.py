@@ -1,7 +1,8 @@
 """No config string reaches a shell, and none can steer an output path out of results/.
 
-The workflow has no `shell:` directive and the library starts processes with argument lists only, so a config
-value is never parsed by a shell; the scan below keeps it so. Config strings that name output folders (the study,
+The workflow has no `shell:` directive and the library starts processes with argument lists (the C compiler's CPU
+limit alone goes through `sh -c`, with an int), so a config value is never parsed by a shell; the scan below
+keeps it so. Config strings that name output folders (the study,
 subject ids) are refused by the schema unless they are plain names. The dry runs of the whole workflow with bad
 study names are in tests/workflow/test_workflow_paths.py (slow tier).
 """
