@@ -89,7 +89,7 @@ def test_every_amm_solve_records_its_roughness(small_amm):
     muscles above 1 % of F_max, and the muscles' elbow torque's; the rate weight defaults to the setting's."""
     ocp = small_amm
     sol = ocp.solve(STUDY_CR)
-    assert sol.weights["p_dF"] == OCPSettings().force_rate_weight
+    assert sol.weights["p_dF"] == pytest.approx(OCPSettings().force_rate_weight, rel=1e-12)
     r = responses(ocp, sol)
     assert set(r["force_roughness"]) == set(MUSCLES) == set(r["rrms_fm_pct"])
     active = [r["force_roughness"][m] for m in MUSCLES if r["rrms_fm_pct"][m] > 1.0]
@@ -97,3 +97,20 @@ def test_every_amm_solve_records_its_roughness(small_amm):
     assert r["muscle_elbow_torque_roughness"] >= 0
     assert "dF" in r["objective"] and r["objective"]["weighted"]["dF"] == pytest.approx(
         sol.weights["p_dF"] * r["objective"]["dF"])
+
+
+def test_the_force_rate_weight_follows_the_muscle_weight(small_amm):
+    """p_dF = force_rate_weight · p_Mu / p_Mu(Table 4.13): the smoothing keeps its share of the muscle term at
+    another calibration's weights (an absolute p_dF decided the sharing where p_Mu is small), and the sharing
+    at p_Mu·c with p_dF·c is that at (p_Mu, p_dF) with the other weights scaled by 1/c, to solver precision."""
+    ocp = small_amm
+    for factor in (1.0, 0.05, 20.0):
+        p = ocp.parameters({**STUDY_CR, "p_Mu": STUDY_CR["p_Mu"] * factor})
+        assert dict(zip(ocp.weight_names, p))["p_dF"] == pytest.approx(1e-3 * factor, rel=1e-12)
+    explicit = dict(zip(ocp.weight_names, ocp.parameters({**STUDY_CR, "p_dF": 0.0})))
+    assert explicit["p_dF"] == 0.0  # a weight given by name wins
+    low = ocp.solve({"p_T": STUDY_CR["p_T"] * 20, "p_Q": STUDY_CR["p_Q"] * 20, "p_Mu": STUDY_CR["p_Mu"]})
+    scaled = ocp.solve({**STUDY_CR, "p_Mu": STUDY_CR["p_Mu"] / 20})
+    assert low.success and scaled.success
+    F_low, F_scaled = (s.trajectory.controls["F_M"] for s in (low, scaled))
+    assert np.abs(F_low - F_scaled).max() < 1e-2 * np.abs(F_low).max()

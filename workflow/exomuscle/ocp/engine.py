@@ -160,8 +160,8 @@ class OCP:
     def parameters(self, weights: Mapping[str, float]) -> np.ndarray:
         """The NLP's parameter vector from named weights. A weight the problem has no term for must be 0 (a
         design table's p_Mu for the arm-only model); a missing one is an error, unless its term declares a default
-        (Problem.weight_defaults: a rate term's weight from the settings)."""
-        weights = {**self.problem.weight_defaults, **weights}
+        (Problem.weight_defaults: a rate term's weight from the settings, or following another weight)."""
+        weights = {**self.problem.weight_defaults(weights), **weights}
         missing = [k for k in self.weight_names if k not in weights]
         if missing:
             raise ValueError(f"problem {self.problem.name}: no value for weight(s) {missing}; its weights are "

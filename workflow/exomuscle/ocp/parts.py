@@ -112,13 +112,24 @@ class RateTerm:
     """weight · Σ_k Σ_i ((u_{i,k+1} − u_{i,k}) / scale_i)² / (t_{k+1} − t_k) over the time-ordered columns of the
     control block `block` (RadauGrid.control_times), ≈ weight · ∫ |u̇ / scale|² dt. Quadratic in the controls with
     a constant Hessian that couples neighbouring columns, so the transcription adds it beside the point terms.
-    `default`: the weight's value when a solve is given none (a design table names only the study's weights)."""
+    `default`: the weight's value when a solve is given none (a design table names only the study's weights);
+    with `relative_to` (another term's weight) it is a factor instead, and the weight is default · that weight,
+    so the term keeps its share of the objective when a calibration moves the other weight."""
 
     name: str
     weight: str
     block: str
     scale: float | np.ndarray = 1.0
     default: float = 0.0
+    relative_to: str | None = None
+
+    def default_weight(self, weights: Mapping[str, float]) -> float | None:
+        """The weight's value when a solve leaves it out (None: the weight it follows is missing too)."""
+        if self.relative_to is None:
+            return float(self.default)
+        if self.relative_to not in weights:
+            return None
+        return float(self.default) * float(weights[self.relative_to])
 
 
 @dataclass(frozen=True)
@@ -226,10 +237,10 @@ class Problem:
         """Every term of the objective: the point terms, then the rate terms (the NLP's parameter order)."""
         return self.terms + self.rate_terms
 
-    @property
-    def weight_defaults(self) -> dict[str, float]:
-        """The weights a solve may leave out, with their values (the rate terms')."""
-        return {t.weight: float(t.default) for t in self.rate_terms}
+    def weight_defaults(self, weights: Mapping[str, float]) -> dict[str, float]:
+        """The weights a solve may leave out (the rate terms'), with their values given the named `weights`."""
+        values = {t.weight: t.default_weight(weights) for t in self.rate_terms}
+        return {k: v for k, v in values.items() if v is not None}
 
     @property
     def dynamics(self) -> tuple[Dynamics, ...]:

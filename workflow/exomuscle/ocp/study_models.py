@@ -9,8 +9,11 @@ arm-and-muscles model (AMM) with one muscle cost.
   muscles are present, 1 elsewhere), applied to every coordinate;
 - `muscles` (AMM): the seven forces F_M in [0, F_max], the muscle term Mu = ∫ Ω(F) with Ω Crowninshield's,
   Forster's or Wen's cost (ocp.costs), applied through the moment arms as D(q)ᵀ F; and the force-rate term
-  dF ≈ ∫ Σ (Ḟ/F_max)² dt over neighbouring control samples (parts.RateTerm), weighted by p_dF
-  (`force_rate_weight`, a setting rather than a design weight).
+  dF ≈ ∫ Σ (Ḟ/F_max)² dt over neighbouring control samples (parts.RateTerm), weighted by p_dF, a setting rather
+  than a design weight: `force_rate_weight` is its value at the study's weights, and p_dF follows p_Mu
+  (p_dF = force_rate_weight · p_Mu / p_Mu at the study's weights), so the smoothing keeps its small share of the
+  muscle term at whatever weights a calibration finds (an absolute p_dF decided the sharing at weights where
+  p_Mu·Mu is small).
 `prepare_ocp(model, data, settings)` builds the engine on one of them (bioptim's factory, here from the config).
 """
 from __future__ import annotations
@@ -58,6 +61,10 @@ COST_IPOPT = {"wen": {"mu_strategy": "monotone", "mu_init": 1e-3}}
 COMPILE_LEVELS = {"amm": {"hess": "-Og"}, "aom": {}}
 # A muscle counts as active, for the roughness figure stats.json summarises, above 1 % of its peak force (RMS).
 ACTIVE_RRMS_FM_PCT = 1.0
+# The study's muscle weights (Table 4.13), the reference of force_rate_weight: p_dF = force_rate_weight · p_Mu /
+# STUDY_P_MU[cost]. A published constant rather than ocp.study_weights, so that editing the weights of the
+# study-weights solves does not change every other solve's smoothing.
+STUDY_P_MU = {"cr": 8.9e-9, "fo": 8.0e-4, "wen": 9.9e-9}
 
 
 @dataclass
@@ -75,7 +82,7 @@ class OCPSettings(Transcription):
     conditional_switch_deg: float = 2.0
     velocity_bound: float = 20.0     # rad/s
     torque_bound: float = 500.0      # N·m
-    force_rate_weight: float = 1e-3  # p_dF of the force-rate term dF = ∫ Σ (Ḟ/F_max)² dt (s⁻¹), AMM only
+    force_rate_weight: float = 1e-3  # p_dF of the force-rate term dF = ∫ Σ (Ḟ/F_max)² dt (s⁻¹) at STUDY_P_MU; AMM only
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -93,6 +100,11 @@ class OCPSettings(Transcription):
     @property
     def variant(self) -> str:
         return variant_of(self.model, None if self.model == ARM_ONLY else self.cost)
+
+    @property
+    def force_rate_per_p_mu(self) -> float:
+        """p_dF / p_Mu: the force-rate weight at the study's muscle weight of this cost, divided by it."""
+        return self.force_rate_weight / STUDY_P_MU[self.cost]
 
     def transcription(self) -> Transcription:
         """The transcription part alone (what the engine reads)."""
@@ -159,7 +171,7 @@ class StudyModel:
         forces = ControlBlock("F_M", tuple(MUSCLES), 0.0, fmax, lambda smp: np.tile(0.01 * fmax, (len(smp["time"]), 1)),
                               columns=tuple(MUSCLES), sto_columns=tuple(MUSCLES))
         newton = None
-        rate = RateTerm("dF", "p_dF", "F_M", scale=fmax, default=s.force_rate_weight)
+        rate = RateTerm("dF", "p_dF", "F_M", scale=fmax, default=s.force_rate_per_p_mu, relative_to="p_Mu")
         if s.cost == "wen" and s.wen_hessian == "convex":
             # in F only (with wen_torque "control" the curvature in Q_E is left out as well)
             newton = NewtonModel("F_M", lambda pt: wen_convex_hessian(pt["F_M"], pcsa, self._wen_torque(pt),
