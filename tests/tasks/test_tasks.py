@@ -154,11 +154,16 @@ def test_a_failed_solve_is_flagged_in_the_tables(tmp_path):
 
 
 # --- one real solve -------------------------------------------------------------------------------------------------
-def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_files, tmp_path):
-    weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}
+@pytest.mark.parametrize("weights", [
+    pytest.param({"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}, id="study"),
+    # the default study's calibrated weights: an absolute p_dF (1e-3) was 60 % of the muscle term there and made
+    # Crowninshield's forces co-contract (antagonist share 25-45 % on the functional tasks)
+    pytest.param({"p_T": 58.42, "p_Q": 4.456e-5, "p_Mu": 5.05e-10}, id="calibrated")])
+def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_files, tmp_path, weights):
     rec = solve_task(task_files, "efe", "amm-cr", SOLVER, MUSCLES_CFG, "y", 9.81, weights, "the test's", str(tmp_path))
     assert rec["success"] and rec["weights_source"] == "the test's"
-    assert rec["weights"] == {**weights, "p_dF": 1e-3}  # the force-rate term's weight, a setting (ocp.force_rate_weight)
+    # the force-rate term's weight follows p_Mu (ocp.force_rate_weight at the study's p_Mu)
+    assert rec["weights"] == pytest.approx({**weights, "p_dF": 1e-3 * weights["p_Mu"] / 8.9e-9}, rel=1e-12)
     for name in ("stats.json", "states.csv", "controls.csv", "states.sto", "controls.sto", "elbow_moments.csv",
                  "motion.mot", "muscle_forces.sto"):
         assert (tmp_path / name).exists(), name
