@@ -154,16 +154,11 @@ def test_a_failed_solve_is_flagged_in_the_tables(tmp_path):
 
 
 # --- one real solve -------------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("weights", [
-    pytest.param({"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}, id="study"),
-    # the default study's calibrated weights: an absolute p_dF (1e-3) was 60 % of the muscle term there and made
-    # Crowninshield's forces co-contract (antagonist share 25-45 % on the functional tasks)
-    pytest.param({"p_T": 58.42, "p_Q": 4.456e-5, "p_Mu": 5.05e-10}, id="calibrated")])
-def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_files, tmp_path, weights):
+def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_files, tmp_path):
+    weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9}
     rec = solve_task(task_files, "efe", "amm-cr", SOLVER, MUSCLES_CFG, "y", 9.81, weights, "the test's", str(tmp_path))
     assert rec["success"] and rec["weights_source"] == "the test's"
-    # the force-rate term's weight follows p_Mu (ocp.force_rate_weight at the study's p_Mu)
-    assert rec["weights"] == pytest.approx({**weights, "p_dF": 1e-3 * weights["p_Mu"] / 8.9e-9}, rel=1e-12)
+    assert rec["weights"] == pytest.approx({**weights, "p_dF": 1e-3}, rel=1e-12)  # ocp.force_rate_weight
     for name in ("stats.json", "states.csv", "controls.csv", "states.sto", "controls.sto", "elbow_moments.csv",
                  "motion.mot", "muscle_forces.sto"):
         assert (tmp_path / name).exists(), name
@@ -175,3 +170,24 @@ def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_fi
     # the muscles carry the inverse-dynamics elbow torque (rRMSE_Q of a few %), at the collocation points
     reference = np.interp(m["time"][1:], tau["time"], tau["elbow_flexion"])
     assert np.sqrt(np.mean((m["net"][1:] - reference) ** 2)) / np.sqrt(np.mean(reference**2)) < 0.1
+
+
+def test_crowninshields_cocontraction_where_the_shoulder_residual_is_dear_is_shoulder_work(task_files, tmp_path):
+    """At the default study's calibrated weights (p_Q/p_Mu 52 times the study's) the residual shoulder torque costs
+    more than muscle force: BIClong carries much of the shoulder's flexion torque and the triceps cancel its elbow
+    moment. The force-rate weight follows p_Mu there (an absolute one was once blamed; it is not the cause:
+    without it the share is the same), and with a cheaper residual the co-contraction goes."""
+    calibrated = {"p_T": 58.42, "p_Q": 4.456e-5, "p_Mu": 5.05e-10}
+    co = {}
+    for name, weights in {"calibrated": calibrated, "no_rate": {**calibrated, "p_dF": 0.0},
+                          "cheap_residual": {**calibrated, "p_Q": calibrated["p_Q"] / 100}}.items():
+        rec = solve_task(task_files, "efe", "amm-cr", SOLVER, MUSCLES_CFG, "y", 9.81, weights, "the test's",
+                         str(tmp_path / name))
+        assert rec["success"], (name, rec["status"])
+        co[name] = rec["cocontraction"]
+        if name == "calibrated":
+            assert rec["weights"]["p_dF"] == pytest.approx(1e-3 * calibrated["p_Mu"] / 8.9e-9, rel=1e-12)
+    assert co["calibrated"]["antagonist_share_pct"] > 10
+    assert co["no_rate"]["antagonist_share_pct"] == pytest.approx(co["calibrated"]["antagonist_share_pct"], abs=5)
+    assert co["cheap_residual"]["antagonist_share_pct"] < 2
+    assert co["calibrated"]["shoulder_flexion_by_muscles_pct"] > 2 * co["cheap_residual"]["shoulder_flexion_by_muscles_pct"]

@@ -9,6 +9,11 @@ whose moment opposes the net muscle moment are the antagonists, and
 0 when every active muscle pulls the way the joint turns (Crowninshield's cost, which never pays for an
 opposing force), up to 50 % when the opposing moments cancel the agonists'. Beside it, the study's own phrasing:
 the triceps' force (its three heads) while the muscles' elbow torque is a flexion torque, as an RMS over that time.
+
+And what drives it where it appears: the share of the shoulder's flexion torque (inverse dynamics) that the
+muscles carry. Only BIClong and TRIlong cross the shoulder, so where the residual shoulder torques are weighted
+heavily against the muscles (p_Q/p_Mu large) the solver makes BIClong a shoulder flexor and cancels its elbow
+moment with the monoarticular triceps heads: co-contraction at the elbow, agonist work at the shoulder.
 """
 from __future__ import annotations
 
@@ -18,6 +23,7 @@ import pandas as pd
 from exomuscle.muscles.definition import MUSCLES
 
 TRICEPS = ("TRIlong", "TRIlat", "TRImed")
+SHOULDER = "shoulder_flexion"
 
 
 def _integral(t: np.ndarray, y: np.ndarray) -> float:
@@ -46,6 +52,22 @@ def triceps_in_flexion(moments: pd.DataFrame, forces: pd.DataFrame) -> dict:
     return {"triceps_rms_in_flexion_n": rms, "flexion_time_fraction": float(share)}
 
 
-def cocontraction(moments: pd.DataFrame, forces: pd.DataFrame) -> dict:
-    """The co-contraction measures of one solve, as written into its stats.json."""
-    return {"antagonist_share_pct": antagonist_share_pct(moments), **triceps_in_flexion(moments, forces)}
+def shoulder_flexion_by_muscles_pct(shoulder_moments: pd.DataFrame, torques: pd.DataFrame) -> float | None:
+    """RMS of the muscles' moment about shoulder flexion over RMS of the inverse-dynamics shoulder flexion torque
+    (%; torques: time and shoulder_flexion, interpolated at the moments' times); None without that torque."""
+    t = shoulder_moments["time"].to_numpy()
+    tau = np.interp(t, torques["time"].to_numpy(), torques[SHOULDER].to_numpy())
+    rms_tau = float(np.sqrt(np.mean(tau**2)))
+    if rms_tau <= 0:
+        return None
+    return 100.0 * float(np.sqrt(np.mean(shoulder_moments["net"].to_numpy() ** 2))) / rms_tau
+
+
+def cocontraction(moments: pd.DataFrame, forces: pd.DataFrame, shoulder_moments: pd.DataFrame | None = None,
+                  torques: pd.DataFrame | None = None) -> dict:
+    """The co-contraction measures of one solve, as written into its stats.json (the shoulder's with its
+    muscles' moments and the inverse-dynamics torques)."""
+    out = {"antagonist_share_pct": antagonist_share_pct(moments), **triceps_in_flexion(moments, forces)}
+    if shoulder_moments is not None and torques is not None:
+        out["shoulder_flexion_by_muscles_pct"] = shoulder_flexion_by_muscles_pct(shoulder_moments, torques)
+    return out

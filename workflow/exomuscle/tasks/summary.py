@@ -15,7 +15,8 @@ from exomuscle.ocp.records import read_stats
 
 LONG_COLUMNS = ["study", "task", "model", "cost", "quantity", "muscle", "value", "study_value", "status", "success"]
 RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")  # timings stay in stats.json and the wide table
-COCONTRACTION = ("antagonist_share_pct", "triceps_rms_in_flexion_n", "flexion_time_fraction")
+COCONTRACTION = ("antagonist_share_pct", "triceps_rms_in_flexion_n", "flexion_time_fraction",
+                 "shoulder_flexion_by_muscles_pct")
 EXTREME_COLUMNS = ["task", "muscle", "n_costs", "ours_lowest", "ours_highest", "study_lowest", "study_highest",
                    "same_lowest", "same_highest"]
 PER_MUSCLE = {"rrms_fm_pct": "rrms_fm_pct", "force_roughness": "force_roughness"}
@@ -73,8 +74,9 @@ def wide_table(long: pd.DataFrame, wall_s: dict[tuple[str, str, str], float] | N
             hit = g[(g["quantity"] == "rrms_fm_pct") & (g["muscle"] == m)]
             row[f"rrms_fm_{m}_pct"] = hit["value"].iloc[0] if len(hit) else None
             row[f"study_rrms_fm_{m}_pct"] = hit["study_value"].iloc[0] if len(hit) else None
-        share = g[g["quantity"] == "antagonist_share_pct"]
-        row["antagonist_share_pct"] = share["value"].iloc[0] if len(share) else None
+        for q in ("antagonist_share_pct", "shoulder_flexion_by_muscles_pct"):
+            hit = g[g["quantity"] == q]
+            row[q] = hit["value"].iloc[0] if len(hit) else None
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -114,6 +116,14 @@ def statements(long: pd.DataFrame, ext: pd.DataFrame) -> str:
         for task, g in share.groupby("task", sort=False):
             parts = ", ".join(f"{COST_NAMES.get(c, c)} {v:.1f} %" for c, v in zip(g["cost"], g["value"]))
             lines.append(f"- {task}: {parts}")
+        shoulder = long[long["quantity"] == "shoulder_flexion_by_muscles_pct"]
+        if len(shoulder):
+            lines += ["", "The share of the shoulder's flexion torque (inverse dynamics, RMS) the muscles carry, BIClong "
+                      "and TRIlong being the only ones that cross it (where it is large, BIClong works as a shoulder "
+                      "flexor and the triceps cancel its elbow moment):", ""]
+            for task, g in shoulder.groupby("task", sort=False):
+                parts = ", ".join(f"{COST_NAMES.get(c, c)} {v:.1f} %" for c, v in zip(g["cost"], g["value"]))
+                lines.append(f"- {task}: {parts}")
     failed = long[~long["success"]].drop_duplicates(["task", "model", "cost"])
     if len(failed):
         lines += ["", "Solves that did not converge (kept, flagged): " + ", ".join(
