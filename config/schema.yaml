@@ -348,7 +348,7 @@ properties:
         enum: [collocation, interval]
         default: collocation
       force_rate_weight:
-        description: Weight p_dF of the force-rate term p_dF * sum_k sum_i ((F_i,k+1 - F_i,k)/F_max,i)^2 / (t_k+1 - t_k) over neighbouring control samples (about the integral of (dF/dt / F_max)^2, in 1/s), added to the objective of the arm-and-muscles model to remove the forces' chattering between collocation points; 0 leaves it out. Not a design weight: this is its value at the study's muscle weight of the cost (Table 4.13), and a solve at other weights uses force_rate_weight * p_Mu / that p_Mu, so the term keeps its share of the muscle term. The default 1e-3 takes every active muscle's roughness below 0.2 on every task and cost of both studies at the study's weights, for at most +1.5 % on their objective (benchmarks/force_smoothing.py; config/README.md).
+        description: Weight p_dF of the force-rate term p_dF * sum_k sum_i ((F_i,k+1 - F_i,k)/F_max,i)^2 / (t_k+1 - t_k) over neighbouring control samples (about the integral of (dF/dt / F_max)^2, in 1/s), added to the objective of the arm-and-muscles model to remove the forces' chattering between collocation points; 0 leaves it out. Not a design weight - this is its value at the study's muscle weight of the cost (Table 4.13), and a solve at other weights uses force_rate_weight * p_Mu / that p_Mu, so the term keeps its share of the muscle term. The default 1e-3 takes every active muscle's roughness below 0.2 on every task and cost of both studies at the study's weights, for at most +1.5 % on their objective (benchmarks/force_smoothing.py; config/README.md).
         type: number
         minimum: 0
         maximum: 1.0
