@@ -20,6 +20,7 @@ include: "workflow/rules/tasks.smk"
 include: "workflow/rules/moco.smk"
 include: "workflow/rules/emg.smk"
 include: "workflow/rules/exo.smk"
+include: "workflow/rules/exo_validation.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -35,6 +36,7 @@ rule all:
         moco_outputs() if MOCO["enabled"] else [],
         emg_outputs(),
         exo_outputs() if exo_in_all() else [],
+        exo_validation_outputs() if exo_validation_in_all() else [],
         report_figures(),
         published_outputs(),
     default_target: True
@@ -45,7 +47,8 @@ rule all:
 # weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks),
 # `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse), `snakemake emg` (the box lift's
 # muscle forces against its EMG, whatever emg.enabled says), `snakemake exo` (the exoskeleton customised to the
-# subject, its loop closure, distances, brace wrenches and figure).
+# subject, its loop closure, distances, brace wrenches and figure), `snakemake exo_validation` (the user wearing it,
+# with muscles: Tables 5.2-5.3 and Figures 5.5-5.7).
 rule kinematics:
     input:
         kinematics_outputs(),
@@ -96,3 +99,8 @@ rule emg:
 rule exo:
     input:
         exo_outputs(),
+
+
+rule exo_validation:
+    input:
+        exo_validation_outputs(),

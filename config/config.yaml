@@ -215,3 +215,9 @@ exo:
     ipopt: {tol: 1.0e-8, max_iter: 3000}
   figure:
     frames_per_task: 3
+  validation:
+    enabled: true
+    costs: [cr, fo, wen]
+    motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,
+             elbow_flexion: XH540-W270, pro_sup: XM430-W350}
+    motor_weight: 1.0e-6

@@ -1183,6 +1183,33 @@ properties:
             minimum: 1
             maximum: 8
             default: 3
+      validation:
+        description: "The validation of chapter 5.2-5.3 (exomuscle.exo.validation): the arm-and-muscles OCP of each of `tasks` with the customised device attached (motor torques as controls within their stall torques and torque-speed lines), at the functional-task stage's weights (forces.weights), one job per (task, cost) in results/exo/<study>/validation/<task>/<cost>/; Tables 5.2-5.3 in results/exo/<study>/validation.csv and one figure per task (like Figures 5.5-5.7). Target `snakemake exo_validation`."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled:
+            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`.
+            type: boolean
+            default: true
+          costs:
+            description: The muscle costs solved with the device (the study's Cr, Fo, Wen); each needs amm-<cost> in forces.variants (its no-device reference).
+            type: array
+            items: {type: string, enum: [cr, fo, wen]}
+            minItems: 1
+            uniqueItems: true
+            default: [cr, fo, wen]
+          motors:
+            description: "Catalogue model (resources/exo/motors.csv) of each device motor, by motor name (shoulder_abduction, shoulder_flexion_front, shoulder_flexion_rear, elbow_flexion, pro_sup), until the dynamic sizing selects them; the default is the study's final selection (Table 5.1, A7/S1: XH540-W270 at S.AA, two at S.FE and at E.FE, XM430-W350 at F.PS). A motor not named keeps the device's."
+            type: object
+            additionalProperties: {type: string, description: "A model of resources/exo/motors.csv (e.g. XH540-W270)."}
+            default: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270, elbow_flexion: XH540-W270, pro_sup: XM430-W350}
+          motor_weight:
+            description: "p_A (N^-2 m^-2 s^-1) of the term p_A * integral |Q_A|^2 dt that makes the over-actuated motor torques unique; the study's cost has no motor term, so it is small: at 1e-6 the motors carry the elbow torque (Cr's forces at 0 on a synthetic ES), at 1e-3 the user carries part of the device's weight (C above 100 %)."
+            type: number
+            exclusiveMinimum: 0
+            default: 1.0e-6
 
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:

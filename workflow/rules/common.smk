@@ -1,6 +1,7 @@
 # Shared definitions: the study's subjects, trials and where their recordings come from.
 import json
 from pathlib import Path
+from types import SimpleNamespace
 
 from exomuscle.core import layout as study
 from exomuscle.core.designs import DesignRegistry
@@ -395,3 +396,35 @@ def emg_weights_inputs(wildcards):
 
 def emg_solves():
     return [f"{EMG_DIR}/load_{m}/amm-{c}" for c in EMG_COSTS for m in EMG_LOADS]
+
+
+# --- the exoskeleton's validation with muscles (exo_validation.smk) -----------------------------------------
+EXO_VAL = EXO["validation"]
+EXO_VAL_DIR = f"{EXO_DIR}/validation"
+EXO_VAL_COSTS = list(EXO_VAL["costs"])
+
+
+def exo_validation_costs():
+    """validation.costs, each with its no-device reference among forces.variants (a clear error naming the keys;
+    checked only when a validation job is planned)."""
+    missing = [c for c in EXO_VAL_COSTS if vocab.variant_of("amm", c) not in FORCES["variants"]]
+    if missing:
+        raise ValueError(f"exo.validation.costs: {', '.join(missing)} need amm-<cost> in forces.variants "
+                         f"(the functional-task solve without the device), which lists {', '.join(FORCES['variants'])}")
+    exo_task_inputs()  # exo.tasks must be the study's
+    return EXO_VAL_COSTS
+
+
+def exo_validation_solve_inputs(wildcards):
+    """A validation solve's task, customised device and weights (the functional-task stage's source)."""
+    exo_validation_costs()
+    return {**ocp_task_inputs(wildcards.task), "device": f"{EXO_DIR}/device.json",
+            **forces_weights_inputs(SimpleNamespace(variant=vocab.variant_of("amm", wildcards.cost)))}
+
+
+def exo_validation_outputs():
+    return [f"{EXO_DIR}/validation.csv"] + expand(f"{FIG}/exo/validation_{{task}}.png", task=EXO["tasks"])
+
+
+def exo_validation_in_all():
+    return exo_in_all() and EXO_VAL["enabled"] and FORCES["enabled"]

@@ -1,0 +1,73 @@
+"""results/exo/<study>/validation.csv: Tables 5.2 and 5.3 of the study, ours beside its values, one row per
+(task, cost), with what the study did not tabulate (rRMS_FM per muscle with and without the device, co-contraction,
+the elbow motor's torque and its spurious torques, the brace interaction forces)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from exomuscle.core.io import write_table_csv
+from exomuscle.core.resources import resource
+from exomuscle.exo.validation import ELBOW, rms, user_torque_ratio_pct
+from exomuscle.muscles.definition import MUSCLES
+
+THESIS = resource("thesis", "thesis_table_5_2_5_3.csv")
+THESIS_COLUMNS = ("rms_qh_elbow_without_nm", "rms_qh_elbow_with_nm", "variation_pct", "c_pct")
+
+
+def _stats(folder) -> dict:
+    return json.loads((Path(folder) / "stats.json").read_text())
+
+
+def inverse_dynamics_row(table: pd.DataFrame, coordinate: str = ELBOW) -> dict:
+    """Table 5.2's numbers of one task from inverse_dynamics_with_device's series."""
+    without, with_ = rms(table[f"{coordinate}_without_nm"]), rms(table[f"{coordinate}_with_nm"])
+    return {"rms_qh_elbow_without_nm": without, "rms_qh_elbow_with_nm": with_,
+            "variation_pct": 100.0 * (with_ - without) / without}
+
+
+def validation_row(task: str, cost: str, solve: str, reference: str, id_csv: str) -> dict:
+    """One (task, cost): the validation solve's folder, the functional-task solve's (no device) and Table 5.2's
+    series of the task."""
+    s, r = _stats(solve), _stats(reference)
+    m_with = pd.read_csv(Path(solve) / "elbow_moments.csv")["net"]
+    m_without = pd.read_csv(Path(reference) / "elbow_moments.csv")["net"]
+    row = {"task": task, "cost": cost, "status": s["status"], "success": s["success"], "iter": s["iter"],
+           "wall_s": s["wall_s"], "reference_status": r["status"], "reference_success": r["success"],
+           **inverse_dynamics_row(pd.read_csv(id_csv)),
+           "rms_qm_elbow_without_nm": rms(m_without), "rms_qm_elbow_with_nm": rms(m_with),
+           "c_pct": user_torque_ratio_pct(m_with, m_without),
+           "elbow_motor_torque_rms_nm": s["elbow_motor_torque_rms_nm"],
+           "spurious_torque_rms_nm": s["spurious_torque_rms_nm"],
+           "rmse_traj_mm": s["rmse_traj_mm"], "rrmse_q_pct": s["rrmse_q_pct"],
+           "antagonist_share_without_pct": r["cocontraction"]["antagonist_share_pct"],
+           "antagonist_share_with_pct": s["cocontraction"]["antagonist_share_pct"]}
+    for m in MUSCLES:
+        row[f"rrms_fm_{m}_without_pct"] = r["rrms_fm_pct"][m]
+        row[f"rrms_fm_{m}_with_pct"] = s["rrms_fm_pct"][m]
+    row["sum_rrms_fm_without_pct"] = sum(r["rrms_fm_pct"][m] for m in MUSCLES)
+    row["sum_rrms_fm_with_pct"] = sum(s["rrms_fm_pct"][m] for m in MUSCLES)
+    for brace, v in sorted(s["brace_force_rms_n"].items()):
+        row[f"{brace}_force_rms_n"] = v
+        row[f"{brace}_moment_rms_nm"] = s["brace_moment_rms_nm"][brace]
+    return row
+
+
+def validation_table(cases: list[dict], out_csv: str) -> pd.DataFrame:
+    """cases: {task, cost, solve, reference, id_csv}; the study's values beside ours (thesis_<column>)."""
+    thesis = pd.read_csv(THESIS, comment="#").set_index(["task", "cost"])
+    rows = []
+    for c in cases:
+        row = validation_row(c["task"], c["cost"], c["solve"], c["reference"], c["id_csv"])
+        key = (c["task"], c["cost"])
+        for col in THESIS_COLUMNS:
+            row[f"thesis_{col}"] = thesis.loc[key, col] if key in thesis.index else float("nan")
+        rows.append(row)
+    df = pd.DataFrame(rows)
+    ordered = ["task", "cost"] + [x for col in THESIS_COLUMNS[:3] for x in (col, f"thesis_{col}")]
+    ordered += ["rms_qm_elbow_without_nm", "rms_qm_elbow_with_nm", "c_pct", "thesis_c_pct"]
+    df = df[ordered + [c for c in df.columns if c not in ordered]]
+    write_table_csv(out_csv, df)
+    return df

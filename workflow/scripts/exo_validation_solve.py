@@ -1,0 +1,23 @@
+"""Rule exo_validation_solve: one functional task with one muscle cost and the customised device attached."""
+import os
+
+os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakemake.threads)
+
+from exomuscle.core.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.core.vocabulary import variant_of  # noqa: E402
+from exomuscle.exo.definition import Device  # noqa: E402
+from exomuscle.exo.validation import solve_validation, with_motors  # noqa: E402
+from exomuscle.tasks import weights as task_weights  # noqa: E402
+
+i, p, w = snakemake.input, snakemake.params, snakemake.wildcards
+variant = variant_of("amm", w.cost)
+weights, source = task_weights.resolve(p.weights, variant,
+                                       study_weights={variant: p.study_weights} if p.study_weights else None,
+                                       optimal_weights_csv=i.get("optimal_weights"),
+                                       ratio_final_json=i.get("ratio_final"))
+device = with_motors(Device.from_json(i.device), p.motors)
+inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}
+solve_validation(inputs, device, w.task, w.cost, p.solver, p.muscles, p.lab_up_axis, p.gravity, weights, source,
+                 p.motor_weight, snakemake.output.solve)
