@@ -125,3 +125,46 @@ def test_crowninshields_forces_fall_toward_zero_as_the_motor_weight_falls(study,
     assert np.all(steps[np.array(total[:-1]) > 1e-3] < 0) and np.all(steps < 1e-6), total
     assert total[-1] < 1e-3 * total[0] and total[-1] < 0.5
     assert max(spurious) < 1e-6
+
+
+def _solve_folder(path, net, rrms, extra=None):
+    import json
+
+    path.mkdir(parents=True)
+    pd.DataFrame({"time": np.arange(len(net)) * 0.1, "net": net}).to_csv(path / "elbow_moments.csv", index=False)
+    from exomuscle.muscles.definition import MUSCLES
+
+    stats = {"status": "Solve_Succeeded", "success": True, "iter": 12, "wall_s": 1.0, "rmse_traj_mm": 0.1,
+             "rrmse_q_pct": 2.0, "rrms_fm_pct": {m: rrms for m in MUSCLES},
+             "cocontraction": {"antagonist_share_pct": 0.0}, **(extra or {})}
+    (path / "stats.json").write_text(json.dumps(stats))
+    return str(path)
+
+
+def test_the_validation_table_puts_the_study_beside_hand_computed_rows(tmp_path):
+    """One (task, cost) from files: Table 5.2 from the series, C from the two solves' elbow moments, the study's
+    ES/Cr values beside (7.0 %, 2.1 and 2.6 N·m, 22.9 %)."""
+    from exomuscle.exo.validation_table import validation_table
+
+    device = {"elbow_motor_torque_rms_nm": 1.5, "spurious_torque_rms_nm": 0.0,
+              "brace_force_rms_n": {"forearm_brace": 12.0, "upper_arm_brace": 20.0},
+              "brace_moment_rms_nm": {"forearm_brace": 0.5, "upper_arm_brace": 1.0}}
+    solve = _solve_folder(tmp_path / "with", [0.3, -0.4], 4.0, device)      # RMS sqrt(0.125)
+    reference = _solve_folder(tmp_path / "without", [2.0, -2.0], 1.0)       # RMS 2
+    id_csv = tmp_path / "id.csv"
+    pd.DataFrame({"time": [0.0, 0.1], "elbow_flexion_without_nm": [2.0, 2.0],
+                  "elbow_flexion_with_nm": [2.4, 2.4]}).to_csv(id_csv, index=False)
+    table = validation_table([{"task": "es", "cost": "cr", "solve": solve, "reference": reference,
+                               "id_csv": str(id_csv)}], str(tmp_path / "validation.csv"))
+    row = table.iloc[0]
+    assert list(table.columns[:10]) == ["task", "cost", "rms_qh_elbow_without_nm", "thesis_rms_qh_elbow_without_nm",
+                                        "rms_qh_elbow_with_nm", "thesis_rms_qh_elbow_with_nm", "variation_pct",
+                                        "thesis_variation_pct", "rms_qm_elbow_without_nm", "rms_qm_elbow_with_nm"]
+    assert row["variation_pct"] == pytest.approx(20.0)
+    assert row["c_pct"] == pytest.approx(100 * np.sqrt(0.125) / 2.0)
+    assert row[["thesis_c_pct", "thesis_rms_qh_elbow_without_nm", "thesis_rms_qh_elbow_with_nm",
+                "thesis_variation_pct"]].tolist() == [7.0, 2.1, 2.6, 22.9]
+    assert row["rrms_fm_BIClong_with_pct"] == 4.0 and row["rrms_fm_BIClong_without_pct"] == 1.0
+    assert row["sum_rrms_fm_with_pct"] == pytest.approx(28.0)
+    assert row["forearm_brace_force_rms_n"] == 12.0
+    assert pd.read_csv(tmp_path / "validation.csv").shape == table.shape

@@ -1,0 +1,87 @@
+"""Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
+without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
+each.
+
+Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`, `exomuscle.exo.validation.build`
+with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
+runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It reads the default study's kinematics and
+customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
+
+    .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--json PATH]
+"""
+from __future__ import annotations
+
+import os
+
+os.environ["OMP_NUM_THREADS"] = "1"  # before numpy/casadi load their BLAS
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+import argparse  # noqa: E402
+import sys  # noqa: E402
+
+import record  # noqa: E402
+from exomuscle.core.config import load_config  # noqa: E402
+from exomuscle.core.resources import REPO_ROOT  # noqa: E402
+from exomuscle.exo.definition import Device  # noqa: E402
+from exomuscle.exo.validation import build as build_with_device  # noqa: E402
+from exomuscle.exo.validation import with_motors  # noqa: E402
+from exomuscle.ocp.study_models import build  # noqa: E402
+from ocp_speed import study_inputs  # noqa: E402
+
+COLUMNS = [("task", 5), ("cost", 4), ("device", 6), ("intervals", 9), ("variables", 9), ("constraints", 11),
+           ("iterations", 10), ("build s", 7), ("solve s", 8), ("s/iteration", 11), ("status", 24)]
+
+
+def row(label: str, task: str, cost: str, n_intervals: int, ocp, sol) -> dict:
+    return {"task": task, "cost": cost, "device": label, "n_intervals": n_intervals, "variables": ocp.nlp_size[0],
+            "constraints": ocp.nlp_size[1], "iterations": sol.iterations, "build_s": ocp.build_s,
+            "solve_s": sol.wall_s, "s_per_iteration": sol.wall_s / max(sol.iterations, 1), "status": sol.status,
+            "weights": dict(sol.weights)}
+
+
+def print_row(r: dict) -> None:
+    values = [r["task"], r["cost"], r["device"], r["n_intervals"], r["variables"], r["constraints"], r["iterations"],
+              f"{r['build_s']:.2f}", f"{r['solve_s']:.2f}", f"{r['s_per_iteration']:.3f}", r["status"]]
+    print(" ".join(f"{v!s:>{w}}" for v, (_, w) in zip(values, COLUMNS)), flush=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", default="es")
+    parser.add_argument("--cost", default="cr", choices=["cr", "fo", "wen"])
+    parser.add_argument("--intervals", type=int, default=None, help="default: the config's ocp.n_intervals")
+    parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
+    record.add_json_option(parser)
+    args = parser.parse_args()
+    config = load_config(args.config)
+    device_json = REPO_ROOT / "results" / "exo" / config["study"] / "device.json"
+    if not device_json.exists():
+        sys.exit(f"missing {device_json}: run `.venv/bin/snakemake --cores 1 {device_json.relative_to(REPO_ROOT)}`")
+    solver_cfg = {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
+    if args.intervals:
+        solver_cfg["n_intervals"] = args.intervals
+    inputs = study_inputs(config, args.task)
+    common = (solver_cfg, config["muscles"], config["recordings"]["lab_up_axis"], config["dynamics"]["gravity_m_s2"])
+    weights = config["ocp"]["study_weights"][f"amm-{args.cost}"]
+    weights = {k: float(weights.get(k) or 0.0) for k in ("p_T", "p_Q", "p_Mu")}
+    validation = config["exo"]["validation"]
+    rows = []
+    with record.console(args.json):
+        print(f"# One validation solve against one without the device: study {config['study']!r}, the study's "
+              f"weights {weights}, p_A {validation['motor_weight']:g}, one run each, linear algebra on 1 thread")
+        print(" ".join(f"{name:>{w}}" for name, w in COLUMNS))
+        ocp = build(inputs, f"amm-{args.cost}", *common)
+        rows.append(row("none", args.task, args.cost, solver_cfg["n_intervals"], ocp, ocp.solve(weights)))
+        print_row(rows[-1])
+        device = with_motors(Device.from_json(device_json), validation["motors"])
+        ocp, _, _ = build_with_device(inputs, device, args.cost, *common)
+        sol = ocp.solve({**weights, "p_A": validation["motor_weight"]})
+        rows.append(row("exo", args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
+        print_row(rows[-1])
+        print(f"# with the device: {rows[1]['solve_s'] / rows[0]['solve_s']:.1f}x the solve time, "
+              f"{rows[1]['build_s'] / rows[0]['build_s']:.1f}x the build time")
+    record.write(args.json, "exo_validation", rows)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,55 @@
+"""The exoskeleton's validation end to end on a tiny config (snakemake exo_validation): ES with Crowninshield's cost
+at the study's weights, with and without the customised device, its table (Tables 5.2-5.3 beside the study's), its
+figure, and its partial reruns (the motor weight reruns the validation solve and what follows, not the
+functional-task solve nor Table 5.2's inverse dynamics)."""
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from exomuscle.muscles.definition import MUSCLES
+from workflow_copy import planned, run_tiny
+
+pytestmark = pytest.mark.slow
+TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
+        "forces": {"weights": "study", "variants": ["amm-cr"]},
+        "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
+                "validation": {"costs": ["cr"]}}}
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory) -> Path:
+    return run_tiny(tmp_path_factory.mktemp("workflow_exo_validation"), TINY, "exo_validation")
+
+
+def test_the_artifacts(run):
+    out = run / "results" / "exo" / "tinyexoval"
+    solve = out / "validation" / "es" / "cr"
+    for name in ("stats.json", "states.csv", "controls.csv", "elbow_moments.csv", "motors.csv", "braces.csv"):
+        assert (solve / name).exists(), name
+    table = pd.read_csv(out / "validation.csv")
+    assert len(table) == 1
+    row = table.iloc[0]
+    assert row["task"] == "es" and row["cost"] == "cr" and row["success"]
+    assert row["thesis_c_pct"] == 7.0 and row["thesis_variation_pct"] == 22.9
+    # the device's weight raises the user's elbow torque (Table 5.2), the motors relieve the muscles (Table 5.3)
+    assert row["rms_qh_elbow_with_nm"] > row["rms_qh_elbow_without_nm"] > 0
+    assert 0 <= row["c_pct"] < 100
+    assert row["c_pct"] == pytest.approx(100 * row["rms_qm_elbow_with_nm"] / row["rms_qm_elbow_without_nm"])
+    assert row["spurious_torque_rms_nm"] < 1e-6  # an aligned device
+    assert {f"rrms_fm_{m}_with_pct" for m in MUSCLES} <= set(table.columns)
+    motors = pd.read_csv(solve / "motors.csv")
+    controls = pd.read_csv(solve / "controls.csv")
+    assert np.abs(motors["elbow_flexion_motor_torque_nm"]).max() <= 9.9 + 1e-6  # XH540-W270's stall torque
+    assert (controls[list(MUSCLES)] >= -1e-6).all().all()
+    braces = pd.read_csv(solve / "braces.csv")
+    assert set(braces["brace"]) == {"upper_arm_brace", "forearm_brace"}
+    assert (run / "results" / "figures" / "tinyexoval" / "exo" / "validation_es.png").stat().st_size > 10_000
+
+
+def test_exact_reruns(run):
+    assert planned(run, "exo_validation", {}) == {}
+    jobs = planned(run, "exo_validation", {"exo": {"validation": {"motor_weight": 1e-5}}})
+    assert jobs == {"exo_validation_solve": 1, "exo_validation_table": 1, "exo_validation_figure": 1,
+                    "exo_validation": 1}
+    assert planned(run, "exo_validation", {"report": {"dpi": 100}}).get("exo_validation_solve") is None
