@@ -1210,6 +1210,10 @@ properties:
             type: number
             exclusiveMinimum: 0
             default: 1.0e-6
+          codegen:
+            description: "Compile the validation NLP's point functions to C (shared compile cache), as every other OCP job; false evaluates them in CasADi's virtual machine. With the device the compile is long: the tiny study's point Hessian took 631 s at -O0 (its -Og build ran out of its 6 s CPU budget) on 2 cores shared by other jobs, once per cost and subject."
+            type: boolean
+            default: true
 
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:

@@ -42,6 +42,7 @@ rule exo_validation_solve:
         if FORCES["weights"] == "study" else None,
         motors=EXO_VAL["motors"],
         motor_weight=EXO_VAL["motor_weight"],
+        codegen=EXO_VAL["codegen"],
     wildcard_constraints:
         task=vocab.wildcard(vocab.TASKS),
         cost=vocab.wildcard(vocab.COSTS),

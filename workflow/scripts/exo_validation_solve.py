@@ -20,4 +20,4 @@ weights, source = task_weights.resolve(p.weights, variant,
 device = with_motors(Device.from_json(i.device), p.motors)
 inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}
 solve_validation(inputs, device, w.task, w.cost, p.solver, p.muscles, p.lab_up_axis, p.gravity, weights, source,
-                 p.motor_weight, snakemake.output.solve)
+                 p.motor_weight, snakemake.output.solve, p.codegen)

@@ -105,10 +105,11 @@ def inverse_dynamics_table(inputs: dict, device_json: str, lab_up_axis: str, gra
 
 
 def build(inputs: dict, device: Device, cost: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
-          gravity_m_s2: float) -> tuple[OCP, StudyModel, SymbolicDevice]:
-    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.part)."""
+          gravity_m_s2: float, codegen: bool = True) -> tuple[OCP, StudyModel, SymbolicDevice]:
+    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.part); `codegen`
+    False evaluates the point functions in CasADi's virtual machine instead of compiling them (exo.validation)."""
     model, data = load_task(inputs, lab_up_axis, gravity_m_s2)
-    settings = solver_settings(f"amm-{cost}", solver_cfg, muscles_cfg)
+    settings = dataclasses.replace(solver_settings(f"amm-{cost}", solver_cfg, muscles_cfg), codegen=codegen)
     arm = StudyModel(model, settings)
     sdev = SymbolicDevice(device, arm.sym)
     part = device_part(sdev, velocity_bound=settings.velocity_bound)
@@ -181,11 +182,11 @@ def spurious_torque_rms_nm(motors: pd.DataFrame, names) -> float:
 
 def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_cfg: dict, muscles_cfg: dict,
                      lab_up_axis: str, gravity_m_s2: float, weights: dict[str, float], weights_source: str,
-                     motor_weight: float, out_dir: str) -> dict:
+                     motor_weight: float, out_dir: str, codegen: bool = True) -> dict:
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status)."""
-    ocp, arm, sdev = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2)
+    ocp, arm, sdev = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen)
     sol = ocp.solve({**weights, "p_A": motor_weight})
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
