@@ -7,7 +7,11 @@ with the customised device of results/exo/<study>/device.json and exo.validation
 runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It reads the default study's kinematics and
 customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
 
-    .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--json PATH]
+    .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--no-codegen]
+                                                  [--json PATH]
+
+--no-codegen evaluates both NLPs' point functions in CasADi's virtual machine (exo.validation.codegen: false); by
+default both are compiled into the shared compile cache, as the pipeline's jobs do.
 """
 from __future__ import annotations
 
@@ -17,6 +21,7 @@ os.environ["OMP_NUM_THREADS"] = "1"  # before numpy/casadi load their BLAS
 os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 import argparse  # noqa: E402
+import dataclasses  # noqa: E402
 import sys  # noqa: E402
 
 import record  # noqa: E402
@@ -25,7 +30,8 @@ from exomuscle.core.resources import REPO_ROOT  # noqa: E402
 from exomuscle.exo.definition import Device  # noqa: E402
 from exomuscle.exo.validation import build as build_with_device  # noqa: E402
 from exomuscle.exo.validation import with_motors  # noqa: E402
-from exomuscle.ocp.study_models import build  # noqa: E402
+from exomuscle.ocp.study_models import prepare_ocp, solver_settings  # noqa: E402
+from exomuscle.exo.validation import load_task  # noqa: E402
 from ocp_speed import study_inputs  # noqa: E402
 
 COLUMNS = [("task", 5), ("cost", 4), ("device", 6), ("intervals", 9), ("variables", 9), ("constraints", 11),
@@ -50,6 +56,7 @@ def main() -> None:
     parser.add_argument("--task", default="es")
     parser.add_argument("--cost", default="cr", choices=["cr", "fo", "wen"])
     parser.add_argument("--intervals", type=int, default=None, help="default: the config's ocp.n_intervals")
+    parser.add_argument("--no-codegen", action="store_true", help="CasADi's virtual machine, no C compile")
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
     record.add_json_option(parser)
     args = parser.parse_args()
@@ -68,13 +75,16 @@ def main() -> None:
     rows = []
     with record.console(args.json):
         print(f"# One validation solve against one without the device: study {config['study']!r}, the study's "
-              f"weights {weights}, p_A {validation['motor_weight']:g}, one run each, linear algebra on 1 thread")
+              f"weights {weights}, p_A {validation['motor_weight']:g}, one run each, linear algebra on 1 thread, "
+              f"{'virtual machine' if args.no_codegen else 'compiled point functions'}")
         print(" ".join(f"{name:>{w}}" for name, w in COLUMNS))
-        ocp = build(inputs, f"amm-{args.cost}", *common)
+        model, data = load_task(inputs, *common[2:])
+        settings = dataclasses.replace(solver_settings(f"amm-{args.cost}", *common[:2]), codegen=not args.no_codegen)
+        ocp = prepare_ocp(model, data, settings)
         rows.append(row("none", args.task, args.cost, solver_cfg["n_intervals"], ocp, ocp.solve(weights)))
         print_row(rows[-1])
         device = with_motors(Device.from_json(device_json), validation["motors"])
-        ocp, _, _ = build_with_device(inputs, device, args.cost, *common)
+        ocp, _, _ = build_with_device(inputs, device, args.cost, *common, codegen=not args.no_codegen)
         sol = ocp.solve({**weights, "p_A": validation["motor_weight"]})
         rows.append(row("exo", args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
         print_row(rows[-1])
