@@ -33,7 +33,7 @@ TARGET = "results/rsm/tiny/weights/aom/final.json"
 KINEMATICS = "results/kinematics/tiny/efe/torques.sto"
 SOLVE_LOGS = "logs/tiny/ocp"
 LOCAL_SLURM = Path(os.environ.get("EXOMUSCLE_DATA_ROOT", REPO.parent / "shared")) / "tools" / "local-slurm"
-TIMEOUT_S = 600
+TIMEOUT_S = 1500  # per wait: the faulted cluster run took over 600 s with the 2 cores loaded about fivefold
 
 
 def _run(work: Path, *args: str) -> str:
