@@ -216,7 +216,7 @@ exo:
   figure:
     frames_per_task: 3
   validation:
-    enabled: true
+    enabled: false
     costs: [cr, fo, wen]
     motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,
              elbow_flexion: XH540-W270, pro_sup: XM430-W350}

@@ -1190,9 +1190,9 @@ properties:
         default: {}
         properties:
           enabled:
-            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`.
+            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default - its nine solves with the device take 2-14 min each on 2 cores (benchmarks/exo_validation.py) and the misalignment sweep is not built yet; run `snakemake exo_validation` or set it true.
             type: boolean
-            default: true
+            default: false
           costs:
             description: The muscle costs solved with the device (the study's Cr, Fo, Wen); each needs amm-<cost> in forces.variants (its no-device reference).
             type: array

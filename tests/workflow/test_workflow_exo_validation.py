@@ -14,7 +14,7 @@ pytestmark = pytest.mark.slow
 TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
         "forces": {"weights": "study", "variants": ["amm-cr"]},
         "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
-                "validation": {"costs": ["cr"]}}}
+                "validation": {"enabled": True, "costs": ["cr"], "codegen": False}}}
 
 
 @pytest.fixture(scope="module")
