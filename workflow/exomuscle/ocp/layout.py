@@ -1,7 +1,8 @@
 """The one owner of the decision vector: where every block of the problem sits in the NLP's variables.
 
-w = [vec X, vec XC, vec A, vec U], column-major: X the states at the N+1 mesh nodes, XC the states at the P
-collocation points, A the algebraic variables at the collocation points, U the controls at their columns; in
+w = [vec X, vec XC, vec A, vec U, Z], column-major: X the states at the N+1 mesh nodes, XC the states at the P
+collocation points, A the algebraic variables at the collocation points, U the controls at their columns, Z the
+parameters (time-invariant, one column, last so that every point's local variables map monotonically onto w); in
 each matrix the blocks are stacked in declaration order. Packing, unpacking, bounds, the initial guess and
 the per-point index tables of the structured derivatives all come from here, so no other module computes an
 offset. The NLP sees each block divided by its scale; everything outside it is in physical units.
@@ -16,7 +17,7 @@ import numpy as np
 from exomuscle.ocp.grid import RadauGrid
 from exomuscle.ocp.parts import Block, Problem
 
-KINDS = ("X", "XC", "A", "U")
+KINDS = ("X", "XC", "A", "U", "Z")
 
 
 class _Blocks(Mapping):
@@ -40,7 +41,8 @@ class _Blocks(Mapping):
 
 class Trajectory:
     """A decision vector in physical units, by block: `nodes` (states at the mesh nodes), `points` (states and
-    algebraic variables at the collocation points) and `controls` (at their columns), each (size, columns)."""
+    algebraic variables at the collocation points), `controls` (at their columns), each (size, columns), and
+    `parameters` (size, 1)."""
 
     def __init__(self, layout: "Layout", matrices: dict[str, np.ndarray]):
         self.layout = layout
@@ -49,6 +51,7 @@ class Trajectory:
         self.points = _Blocks(matrices, {**{b.name: ("XC", layout.rows[b.name]) for b in layout.problem.states},
                                          **{b.name: ("A", layout.rows[b.name]) for b in layout.problem.algebraic}})
         self.controls = _Blocks(matrices, {b.name: ("U", layout.rows[b.name]) for b in layout.problem.controls})
+        self.parameters = _Blocks(matrices, {b.name: ("Z", layout.rows[b.name]) for b in layout.problem.parameters})
 
     def states_at_state_times(self, block: str) -> np.ndarray:
         """(size, 1 + P): the state at the first node and every collocation point (RadauGrid.state_times)."""
@@ -68,24 +71,26 @@ class Layout:
         N, P = grid.n_intervals, grid.n_points
         self.rows: dict[str, slice] = {}
         self.sizes = {}
-        for kind, blocks in (("X", problem.states), ("A", problem.algebraic), ("U", problem.controls)):
+        for kind, blocks in (("X", problem.states), ("A", problem.algebraic), ("U", problem.controls),
+                             ("Z", problem.parameters)):
             start = 0
             for b in blocks:
                 self.rows[b.name] = slice(start, start + b.size)
                 start += b.size
             self.sizes[kind] = start
         self.sizes["XC"] = self.sizes["X"]
-        self.nx, self.na, self.nu = self.sizes["X"], self.sizes["A"], self.sizes["U"]
-        self.shapes = {"X": (self.nx, N + 1), "XC": (self.nx, P), "A": (self.na, P), "U": (self.nu, grid.n_controls)}
+        self.nx, self.na, self.nu, self.nz = self.sizes["X"], self.sizes["A"], self.sizes["U"], self.sizes["Z"]
+        self.shapes = {"X": (self.nx, N + 1), "XC": (self.nx, P), "A": (self.na, P), "U": (self.nu, grid.n_controls),
+                       "Z": (self.nz, 1)}
         self.offsets, start = {}, 0
         for kind in KINDS:
             self.offsets[kind] = start
             start += int(np.prod(self.shapes[kind]))
         self.n_w = start
         self.scales = {"X": self._stack(problem.states, "scale"), "A": self._stack(problem.algebraic, "scale"),
-                       "U": self._stack(problem.controls, "scale")}
+                       "U": self._stack(problem.controls, "scale"), "Z": self._stack(problem.parameters, "scale")}
         self.scales["XC"] = self.scales["X"]
-        self.scaled = any(b.scaled for b in problem.states + problem.algebraic + problem.controls)
+        self.scaled = any(b.scaled for b in self._blocks())
 
     @staticmethod
     def _stack(blocks: tuple[Block, ...], attribute: str) -> np.ndarray:
@@ -126,7 +131,7 @@ class Layout:
         """A trajectory whose every block is given, in physical units, as (size, columns) or broadcastable."""
         matrices = {kind: np.zeros(self.shapes[kind]) for kind in KINDS}
         traj = Trajectory(self, matrices)
-        for view in (traj.nodes, traj.points, traj.controls):
+        for view in (traj.nodes, traj.points, traj.controls, traj.parameters):
             for name in view:
                 key = (name, view is traj.nodes)
                 view[name][:] = per_block[key] if key in per_block else per_block[name]
@@ -159,19 +164,24 @@ class Layout:
             values[b.name] = _column_major(b, at["points"])
         for b in self.problem.controls:
             values[b.name] = _column_major(b, at["controls"])
+        first = sample(g.t_nodes[:1])
+        for b in self.problem.parameters:
+            values[b.name] = _column_major(b, first)
         return self.filled(values)
 
     def _blocks(self) -> tuple[Block, ...]:
-        return self.problem.states + self.problem.algebraic + self.problem.controls
+        return self.problem.states + self.problem.algebraic + self.problem.controls + self.problem.parameters
 
     # --- index tables of the structured derivatives -------------------------------------------------------
     def point_columns(self) -> np.ndarray:
-        """(P, nx + na + nu): index in w of each variable y = [x, a, u] of every collocation point. The local
-        order maps monotonically onto w's (XC, A, U) blocks, so an upper-triangular block stays upper-triangular."""
+        """(P, nx + na + nu + nz): index in w of each variable y = [x, a, u, z] of every collocation point (z, the
+        parameters, the same columns at every point). The local order maps monotonically onto w's (XC, A, U, Z)
+        blocks, so an upper-triangular block stays upper-triangular."""
         pt = np.arange(self.grid.n_points)[:, None]
         o = self.offsets
         return np.hstack([o["XC"] + self.nx * pt + np.arange(self.nx), o["A"] + self.na * pt + np.arange(self.na),
-                          o["U"] + self.nu * self.grid.control_of_point[:, None] + np.arange(self.nu)])
+                          o["U"] + self.nu * self.grid.control_of_point[:, None] + np.arange(self.nu),
+                          np.broadcast_to(o["Z"] + np.arange(self.nz), (self.grid.n_points, self.nz))])
 
     def derivative_columns(self, point: int) -> tuple[np.ndarray, np.ndarray]:
         """For the nx state components at one collocation point: the index in w of each one's time derivative

@@ -3,7 +3,9 @@
 A `Problem` is a list of parts, each declaring some of:
 - variable blocks: states (at the mesh nodes and the collocation points, with the block that holds their time
   derivative), algebraic variables (at the collocation points) and controls (at every control column), each
-  with its labels, bounds, initial guess, scaling and the columns it writes to CSV and .sto;
+  with its labels, bounds, initial guess, scaling and the columns it writes to CSV and .sto; and parameters,
+  time-invariant decision variables (one value for the whole motion: a spring's stiffness the sizing chooses),
+  which every collocation point sees;
 - objective terms: (name, weight parameter, integrand at one collocation point), integrated by the quadrature;
   optionally with the Newton model IPOPT should use for the term's second derivatives; and rate terms, which
   couple neighbouring control samples (a control's rate of change, squared and summed over time);
@@ -88,6 +90,13 @@ class ControlBlock(Block):
 
 
 @dataclass(frozen=True)
+class ParameterBlock(Block):
+    """Time-invariant decision variables: one value over the whole motion, seen by every collocation point (the
+    sizing's spring stiffness, rest angle and gas-spring force). `initial(sample)` is called with the task data at
+    the first node and returns shape (1, size)."""
+
+
+@dataclass(frozen=True)
 class NewtonModel:
     """What IPOPT's Newton model takes for a term's second derivatives: `hessian(point)`, a (size, size)
     matrix in `block`'s variables, replaces the term's whole Hessian (gradient and constraints stay exact, so
@@ -152,6 +161,7 @@ class Part:
     states: tuple[StateBlock, ...] = ()
     algebraic: tuple[AlgebraicBlock, ...] = ()
     controls: tuple[ControlBlock, ...] = ()
+    parameters: tuple[ParameterBlock, ...] = ()
     terms: tuple[Term, ...] = ()
     rate_terms: tuple[RateTerm, ...] = ()
     dynamics: tuple[Dynamics, ...] = ()
@@ -177,7 +187,7 @@ class Problem:
     context: Any = None
 
     def __post_init__(self):
-        names = [b.name for b in self.states + self.algebraic + self.controls]
+        names = [b.name for b in self.states + self.algebraic + self.controls + self.parameters]
         _unique(names, "block")
         _unique([t.name for t in self.objective_terms], "term")
         _unique([t.weight for t in self.objective_terms], "weight")
@@ -192,7 +202,7 @@ class Problem:
             if s.derivative not in names:
                 raise ValueError(f"state {s.name}: its derivative block {s.derivative!r} is not declared")
             target = self.block(s.derivative)
-            if target.size != s.size or isinstance(target, ControlBlock):
+            if target.size != s.size or isinstance(target, (ControlBlock, ParameterBlock)):
                 raise ValueError(f"state {s.name}: derivative block {s.derivative!r} must be a state or algebraic "
                                  f"block of size {s.size}")
         if not any(d.kind == REQUIRED for d in self.dynamics):
@@ -212,6 +222,10 @@ class Problem:
     @property
     def controls(self) -> tuple[ControlBlock, ...]:
         return self._all("controls")
+
+    @property
+    def parameters(self) -> tuple[ParameterBlock, ...]:
+        return self._all("parameters")
 
     @property
     def terms(self) -> tuple[Term, ...]:
@@ -249,7 +263,7 @@ class Problem:
         return tuple(t.weight for t in self.objective_terms)
 
     def block(self, name: str) -> Block:
-        for b in self.states + self.algebraic + self.controls:
+        for b in self.states + self.algebraic + self.controls + self.parameters:
             if b.name == name:
                 return b
         raise KeyError(f"problem {self.name} has no block {name!r}")

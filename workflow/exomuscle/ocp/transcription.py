@@ -2,7 +2,8 @@
 
 Everything nonlinear happens at one collocation point: the dynamics residual Σ required − Σ applied, the path
 constraints and the objective integrands, all functions of that point's states x, algebraic variables a and
-acting controls u, and of the task data sampled there. The collocation equations Σ_r C[r, j] X_r − h ẋ_j = 0
+acting controls u, of the problem's parameters z (time-invariant: the same variables at every point, so their
+entries of the gradient and the Hessian sum over the points), and of the task data sampled there. The collocation equations Σ_r C[r, j] X_r − h ẋ_j = 0
 (ẋ the state's declared derivative block) and the continuity equations are linear in the decision vector.
 
 So the constraint Jacobian is a constant (the linear rows) plus one small block per point, and the Lagrangian
@@ -32,17 +33,17 @@ from exomuscle.ocp.parts import APPLIED, REQUIRED, Point, Problem
 
 
 class PointFunctions:
-    """The point function of a problem, (x, a, u, data channels..., w) -> (rows, terms), and the Newton models
-    of the terms that declare one, as (same inputs) -> their (ny, ny) Hessian in y = [x, a, u]."""
+    """The point function of a problem, (x, a, u, z, data channels..., w) -> (rows, terms), and the Newton
+    models of the terms that declare one, as (same inputs) -> their (ny, ny) Hessian in y = [x, a, u, z]."""
 
     def __init__(self, problem: Problem, layout: Layout, channel_sizes: dict[str, int]):
-        nx, na, nu = layout.nx, layout.na, layout.nu
-        x, a, u = ca.SX.sym("x", nx), ca.SX.sym("a", na), ca.SX.sym("u", nu)
+        nx, na, nu, nz = layout.nx, layout.na, layout.nu, layout.nz
+        x, a, u, z = ca.SX.sym("x", nx), ca.SX.sym("a", na), ca.SX.sym("u", nu), ca.SX.sym("z", nz)
         w = ca.SX.sym("w")  # quadrature weight B_j h
-        self.ny = nx + na + nu
+        self.ny = nx + na + nu + nz
         variables, self.y_rows = {}, {}
         for blocks, symbol, start in ((problem.states, x, 0), (problem.algebraic, a, nx),
-                                      (problem.controls, u, nx + na)):
+                                      (problem.controls, u, nx + na), (problem.parameters, z, nx + na + nu)):
             for b in blocks:
                 rows = layout.rows[b.name]
                 value = symbol[rows]
@@ -67,8 +68,8 @@ class PointFunctions:
         rows, terms = ca.cse(rows), ca.cse(terms)
         channels = point.channels
         self.channel_names = list(channels)
-        self.inputs = [x, a, u, *channels.values(), w]
-        names = ["x", "a", "u", *self.channel_names, "w"]
+        self.inputs = [x, a, u, z, *channels.values(), w]
+        names = ["x", "a", "u", "z", *self.channel_names, "w"]
         self.point = ca.Function("point", self.inputs, [rows, terms], names, ["rows", "terms"])
         self.newton_models = {i: ca.Function(f"newton_model_{i}", self.inputs, [H], names, ["hessian"])
                               for i, H in models.items()}
@@ -122,7 +123,8 @@ class Collocation:
     def args(self, w: ca.MX) -> list:
         """Inputs of the mapped point functions: one column per collocation point."""
         m = self.layout.symbols(w)
-        return [m["XC"], m["A"], m["U"][:, self.grid.control_of_point.tolist()], *self.channels, self.quadrature]
+        return [m["XC"], m["A"], m["U"][:, self.grid.control_of_point.tolist()], ca.repmat(m["Z"], 1, self.P),
+                *self.channels, self.quadrature]
 
     def constraints(self, w, point_rows):
         return ca.mtimes(self.lin, w) + ca.mtimes(self.place, ca.vec(point_rows))
@@ -191,12 +193,12 @@ class Collocation:
 
     # --- the structured derivatives -----------------------------------------------------------------------
     def point_derivatives(self) -> dict[str, ca.Function]:
-        """SX functions of one point, y = [x, a, u] its variables; σ weighs the terms (σ = λ_f p), λ the point's
+        """SX functions of one point, y = [x, a, u, z] its variables; σ weighs the terms (σ = λ_f p), λ the point's
         rows: rows, terms, jac -> (rows, d rows/dy), grad -> (σ·terms, d(σ·terms)/dy), hess -> triu
         d²(λ·rows + σ·terms)/dy², with each Newton model in place of its term's own second derivatives."""
         fns = self.fns
         args = fns.inputs
-        y = ca.vertcat(*args[:3])
+        y = ca.vertcat(*args[:4])
         rows, terms = fns.point(*args)
         sigma = ca.SX.sym("sigma", fns.n_terms)
         lam = ca.SX.sym("lam", rows.shape[0])
