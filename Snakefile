@@ -35,6 +35,7 @@ rule all:
         moco_outputs() if MOCO["enabled"] else [],
         emg_outputs(),
         exo_outputs() if exo_in_all() else [],
+        sizing_outputs() if exo_in_all() else [],
         report_figures(),
         published_outputs(),
     default_target: True
@@ -45,7 +46,8 @@ rule all:
 # weight-selection methods compared), `snakemake tasks` (the muscle forces during the functional tasks),
 # `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse), `snakemake emg` (the box lift's
 # muscle forces against its EMG, whatever emg.enabled says), `snakemake exo` (the exoskeleton customised to the
-# subject, its loop closure, distances, brace wrenches and figure).
+# subject, its loop closure, distances, brace wrenches and figure), `snakemake exo_sizing` (its dynamic sizing,
+# Table 5.1: one job per trial and sizing.csv).
 rule kinematics:
     input:
         kinematics_outputs(),

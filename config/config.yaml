@@ -215,3 +215,37 @@ exo:
     ipopt: {tol: 1.0e-8, max_iter: 3000}
   figure:
     frames_per_task: 3
+  sizing:
+    enabled: true
+    run: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]
+    reference: control
+    user_joints: [shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup]
+    weights: {p_T: 6.3e+3, p_Q: 1.6e-5, p_A: 1.0e-9}
+    n_intervals: 20
+    codegen: true
+    ipopt: {tol: 1.0e-8, max_iter: 3000}
+    spring_bounds: {stiffness_nm_per_rad: [0.0, 10.0], rest_angle_rad: [-3.1416, 3.1416], gas_force_n: [0.0, 300.0]}
+    selection: {stiffness_step_nm_per_rad: 0.05, rest_angle_step_deg: 1.0, force_step_n: 5.0, motor_margin: 0.0}
+    trials:
+      control: {}
+      a1: {motors: {pro_sup: XC430-W150-R3}}
+      a2: {motors: {elbow_flexion: XH540-W270, pro_sup: XM430-W350-R3}}
+      a3: {motors: {elbow_flexion: XH540-W270, pro_sup: XM430-W350-R3}, springs: [elbow_spring]}
+      a4:
+        motors: {shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270, elbow_flexion: XH540-W270,
+                 pro_sup: XM430-W350-R3}
+        springs: [elbow_spring]
+      a5:
+        motors: {shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270, elbow_flexion: XH540-W270,
+                 pro_sup: XM430-W350-R3}
+        springs: [flexion_gas_spring, elbow_spring]
+      a6:
+        motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,
+                 elbow_flexion: XH540-W270, pro_sup: XM430-W350-R3}
+        springs: [flexion_gas_spring, elbow_spring]
+      a7:
+        motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,
+                 elbow_flexion: XH540-W270, pro_sup: XM430-W350-R3}
+        springs: [shoulder_abduction_spring, flexion_gas_spring, elbow_spring]
+      s1: {select: springs, basis: a7}
+      s2: {select: motors, basis: s1}

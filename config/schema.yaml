@@ -1183,6 +1183,88 @@ properties:
             minimum: 1
             maximum: 8
             default: 3
+      sizing:
+        description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing*): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled:
+            description: Put the sizing in the default target (rule all) with the exo stage.
+            type: boolean
+            default: true
+          run:
+            description: The trials to solve, by name (each a key of `trials`, with the bases it derives from).
+            type: array
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]
+          reference:
+            description: The trial the others' user torques are compared with (the study's Control, the upper limb not supported); it must be in `run`.
+            type: string
+            default: control
+          user_joints:
+            description: The user's coordinates whose RMS torque the sizing must lower (the study's S.AA, S.FE, E.FE, F.PS).
+            type: array
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: [shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup]
+          weights:
+            description: "Objective weights: p_T (tracking, m^-2 s^-1), p_Q (joint torques, N^-2 m^-2 s^-1) of Eq. 5.6 (the AOM's study weights by default) and p_A of the device part's motor-torque term (small: it only makes the over-actuated motor torques unique)."
+            type: object
+            additionalProperties: false
+            default: {p_T: 6.3e+3, p_Q: 1.6e-5, p_A: 1.0e-9}
+            properties:
+              p_T: {description: "Weight of the tracking term T.", type: number, minimum: 0, default: 6.3e+3}
+              p_Q: {description: "Weight of the joint-torque term Q.", type: number, minimum: 0, default: 1.6e-5}
+              p_A: {description: "Weight of the motor-torque term.", type: number, minimum: 0, default: 1.0e-9}
+          n_intervals:
+            description: Collocation intervals of each task's OCP (Radau, degree 3).
+            type: integer
+            minimum: 1
+            default: 20
+          codegen:
+            description: Compile the point functions to C (the OCP's compile cache).
+            type: boolean
+            default: true
+          ipopt:
+            description: IPOPT options over the engine's defaults.
+            type: object
+            default: {tol: 1.0e-8, max_iter: 3000}
+          spring_bounds:
+            description: Bounds of the springs when a trial frees them.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              stiffness_nm_per_rad: {description: "[low, high] torsion-spring stiffness (N m/rad).", type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.0, 10.0]}
+              rest_angle_rad: {description: "[low, high] torsion-spring rest angle (rad).", type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-3.1416, 3.1416]}
+              gas_force_n: {description: "[low, high] tension gas-spring force (N).", type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.0, 300.0]}
+          selection:
+            description: "The sizing by selection (exo.sizing_selection): S1's springs, the smallest of the tasks' optima rounded down to a step (the rest angle to the nearest); S2's motors, the lightest catalogue model whose nominal torque and torque-speed line carry the demand by the margin."
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              stiffness_step_nm_per_rad: {description: "Step of the available stiffnesses (N m/rad).", type: number, exclusiveMinimum: 0, default: 0.05}
+              rest_angle_step_deg: {description: "Step of the rest angles (degrees).", type: number, exclusiveMinimum: 0, default: 1.0}
+              force_step_n: {description: "Step of the available gas-spring forces (N).", type: number, exclusiveMinimum: 0, default: 5.0}
+              motor_margin: {description: "Fraction by which a selected motor's nominal torque and torque-speed line must exceed the demand.", type: number, minimum: 0, default: 0.0}
+          trials:
+            description: "The design (Table 5.1), in order: each trial mounts `motors` (slot -> catalogue model; the study's -R3 names accepted; slots shoulder_abduction, shoulder_flexion_front, shoulder_flexion_rear, elbow_flexion, pro_sup) and `springs` (shoulder_abduction_spring, flexion_gas_spring, elbow_spring, free in the OCP), or derives both from an earlier trial `basis` with `select`: springs (S1) or motors (S2)."
+            type: object
+            default: {}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              description: One trial.
+              properties:
+                motors: {description: "Motor slot -> catalogue model.", type: object, additionalProperties: {type: string}}
+                springs: {description: "Springs mounted (free decision variables).", type: array, items: {type: string}, uniqueItems: true}
+                select: {description: "none, springs (S1) or motors (S2).", type: string, enum: [none, springs, motors]}
+                basis: {description: "The trial a derived trial selects from.", type: string}
 
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:

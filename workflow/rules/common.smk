@@ -153,6 +153,52 @@ def exo_in_all():
     return EXO["enabled"] and all(t in TASKS for t in EXO["tasks"])
 
 
+SIZING = EXO["sizing"]
+SIZING_DIR = f"{EXO_DIR}/sizing"
+
+
+def sizing_outputs():
+    """The dynamic sizing's table, in rule all with the exo stage when exo.sizing.enabled."""
+    return [f"{EXO_DIR}/sizing.csv", f"{EXO_DIR}/sizing_tasks.csv"] if SIZING["enabled"] else []
+
+
+def sizing_chain(trial):
+    """The trial's config and those of the trials it derives from, bases first (what its job depends on)."""
+    trials = SIZING["trials"]
+    chain, name = [], trial
+    while name is not None:
+        if name not in trials:
+            raise ValueError(f"exo.sizing: trial {name!r} is not in exo.sizing.trials ({', '.join(trials)})")
+        if name in chain:
+            raise ValueError(f"exo.sizing.trials: {trial!r} derives from itself through {chain}")
+        chain.append(name)
+        name = trials[name].get("basis")
+    return {n: trials[n] for n in reversed(chain)}
+
+
+def sizing_run():
+    """exo.sizing.run with every basis it needs, checked; the reference must be run."""
+    if SIZING["reference"] not in SIZING["run"]:
+        raise ValueError(f"exo.sizing.reference {SIZING['reference']!r} is not in exo.sizing.run")
+    names = []
+    for trial in SIZING["run"]:
+        names += [n for n in sizing_chain(trial) if n not in names]
+    return names
+
+
+def sizing_basis_input(wildcards):
+    """A derived trial's job reads its basis trial's record."""
+    basis = sizing_chain(wildcards.trial)[wildcards.trial].get("basis")
+    return {"basis": f"{SIZING_DIR}/{basis}.json"} if basis else {}
+
+
+def sizing_params(trial):
+    """What a trial's job reads of exo.sizing: the settings, and the trials of its chain only (a change to
+    another trial reruns nothing here)."""
+    settings = {k: v for k, v in SIZING.items() if k not in ("enabled", "run", "reference", "user_joints", "trials")}
+    return {**settings, "trials": sizing_chain(trial)}
+
+
 def exo_task_inputs(wildcards=None):
     """Every exo task's identified motion and model, named <task>_<kind>; refuses tasks the study lacks (checked
     only when an exo job is planned)."""

@@ -1,6 +1,7 @@
 # The exoskeleton (chapter 5.1): the study's device customised to the subject over the tasks' identified
 # kinematics (Eq. 5.1-5.3, exomuscle.exo.customisation), checked on every frame, its brace wrenches along each
-# task and a figure of it on the arm. EXO, EXO_DIR, exo_outputs() and exo_task_inputs() are in common.smk.
+# task and a figure of it on the arm; then the dynamic sizing (Eq. 5.4-5.6, Table 5.1), one job per trial, and
+# its table. EXO, EXO_DIR, SIZING, exo_outputs(), exo_task_inputs() and the sizing_* functions are in common.smk.
 
 
 rule exo_customise:
@@ -79,3 +80,54 @@ rule exo_figure:
         runtime=10,
     script:
         "../scripts/exo_figure.py"
+
+
+rule exo_sizing_trial:
+    input:
+        unpack(exo_task_inputs),
+        unpack(sizing_basis_input),
+        device=f"{EXO_DIR}/device.json",
+        resources=EXO_RESOURCES,
+    output:
+        record=f"{SIZING_DIR}/{{trial}}.json",
+    params:
+        sizing=lambda w: sizing_params(w.trial),
+        tasks=EXO["tasks"],
+        lab_up_axis=config["recordings"]["lab_up_axis"],
+        gravity=config["dynamics"]["gravity_m_s2"],
+    wildcard_constraints:
+        trial="[A-Za-z0-9_]+",
+    threads: 1
+    log:
+        f"logs/{STUDY}/exo/sizing_{{trial}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/sizing_{{trial}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=3000,
+        runtime=60,
+    script:
+        "../scripts/exo_sizing_trial.py"
+
+
+rule exo_sizing:
+    input:
+        records=lambda w: [f"{SIZING_DIR}/{t}.json" for t in sizing_run()],
+    output:
+        sizing=f"{EXO_DIR}/sizing.csv",
+        tasks=f"{EXO_DIR}/sizing_tasks.csv",
+    params:
+        reference=SIZING["reference"],
+        user_joints=SIZING["user_joints"],
+    log:
+        f"logs/{STUDY}/exo/sizing.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/sizing.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/exo_sizing.py"

@@ -146,15 +146,17 @@ class _Builder:
 
 
 def study_device(model: Model, dims: dict[str, Dimension] | None = None, alignment: Alignment | None = None,
-                 flexion_drive: str = FOUR_BAR, inertia: dict | None = None) -> Device:
+                 flexion_drive: str = FOUR_BAR, inertia: dict | None = None, breakdown=None) -> Device:
     """The study's device on a subject: `dims` default to the ratios of dimensions.initial_dimensions,
-    `alignment` to an ideally aligned device, `inertia` (link -> BodyInertia) to the mass breakdown's."""
+    `alignment` to an ideally aligned device, `inertia` (link -> BodyInertia) to that of `breakdown` (a mass
+    breakdown table, default resources/exo/mass_breakdown.csv; the sizing's trials swap its motors and springs)."""
     dims = dims or initial_dimensions(model)
     alignment = alignment or Alignment()
     b, cuts, motors, springs, gas = _assemble(model, dimension_values(dims), alignment, flexion_drive, False)
     if inertia is None:
         from exomuscle.exo.masses import link_inertias, load_breakdown
-        inertia = link_inertias(load_breakdown(), b.anchors, b.origins, b.joints, flexion_drive)
+        table = load_breakdown() if breakdown is None else breakdown
+        inertia = link_inertias(table, b.anchors, b.origins, b.joints, flexion_drive)
     info = {"architecture": "study (Figure 5.1)", "flexion_drive": flexion_drive,
             "dimensions": dimension_values(dims),
             "alignment": {r: {"translation": list(o.translation), "rotation": list(o.rotation)}

@@ -11,12 +11,16 @@ variables with equality constraints at each collocation point (the sparse option
 - a control block Q_A within ± each motor's stall torque, and its torque-speed line |τ| + τ_s |ω| / ω_0 ≤ τ_s as
   four linear path constraints per motor;
 - a small term p_A ∫ |Q_A|² that makes the over-actuated motor torques unique (the study's Eq. 5.6 has none; set
-  p_A small); the brace wrenches λ_I − λ_A are in the solution.
-Springs (k, q0, F_TGS) are fixed values here; the sizing will make them controls or parameters.
+  p_A small); the brace wrenches λ_I − λ_A are in the solution;
+- the springs (k, q0 of each torsion spring, F_TGS of each gas spring): fixed values, or, with `spring_bounds`
+  (the dynamic sizing, Eq. 5.5), one parameter block `springs` of time-invariant decision variables: a spring's
+  stiffness is one number for the whole motion, so the study's "controls" k, q0, F_TGS are parameters here.
+A device without motors (the sizing's Control trial) has no Q_A block, torque-speed constraint or p_A term.
 """
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -24,7 +28,17 @@ import numpy as np
 from exomuscle.exo.loop import Loop
 from exomuscle.exo.motors import MotorSpec, load_catalogue
 from exomuscle.exo.symbolic import SymbolicDevice
-from exomuscle.ocp.parts import APPLIED, REQUIRED, AlgebraicBlock, ControlBlock, Dynamics, Part, PathConstraint, Term
+from exomuscle.ocp.parts import (
+    APPLIED,
+    REQUIRED,
+    AlgebraicBlock,
+    ControlBlock,
+    Dynamics,
+    ParameterBlock,
+    Part,
+    PathConstraint,
+    Term,
+)
 
 
 def motor_specs(sdev: SymbolicDevice, catalogue: Mapping[str, MotorSpec] | None = None) -> list[MotorSpec]:
@@ -59,20 +73,73 @@ class _Guess:
         return self._value[what]
 
 
+@dataclass(frozen=True)
+class SpringBounds:
+    """Bounds of the springs as sizing parameters: stiffness (N·m/rad), rest angle (rad), gas-spring force (N)."""
+
+    stiffness: tuple[float, float] = (0.0, 10.0)
+    rest_angle: tuple[float, float] = (-np.pi, np.pi)
+    force: tuple[float, float] = (0.0, 300.0)
+
+    @classmethod
+    def from_config(cls, cfg: Mapping) -> "SpringBounds":
+        known = {"stiffness_nm_per_rad": "stiffness", "rest_angle_rad": "rest_angle", "gas_force_n": "force"}
+        unknown = set(cfg) - set(known)
+        if unknown:
+            raise KeyError(f"exo.sizing.spring_bounds: unknown keys {sorted(unknown)}; known: {sorted(known)}")
+        values = {}
+        for key, field_name in known.items():
+            if key in cfg:
+                lo, hi = (float(v) for v in cfg[key])
+                if not lo <= hi:
+                    raise ValueError(f"exo.sizing.spring_bounds.{key}: lower {lo} above upper {hi}")
+                values[field_name] = (lo, hi)
+        return cls(**values)
+
+
+def spring_labels(device) -> tuple[str, ...]:
+    """The springs block's components: each torsion spring's stiffness, then their rest angles, then each gas
+    spring's force (the order of SymbolicDevice.spring_forces' k, q0, F)."""
+    return (tuple(f"{s.name}_stiffness" for s in device.torsion_springs)
+            + tuple(f"{s.name}_rest_angle" for s in device.torsion_springs)
+            + tuple(f"{s.name}_force" for s in device.tension_springs))
+
+
+def split_springs(device, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(k, q0, F) from a springs vector in spring_labels' order."""
+    n_t = len(device.torsion_springs)
+    return values[:n_t], values[n_t:2 * n_t], values[2 * n_t:]
+
+
 def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
                 catalogue: Mapping[str, MotorSpec] | None = None, motor_weight: str = "p_A",
-                velocity_bound: float = 20.0) -> Part:
-    """The device on the user's coordinates (the problem's coordinates must be the user model's, in order)."""
+                velocity_bound: float = 20.0, spring_bounds: SpringBounds | None = None) -> Part:
+    """The device on the user's coordinates (the problem's coordinates must be the user model's, in order).
+    `springs` (k, q0, F): their fixed values, or with `spring_bounds` the initial guess of the springs block."""
     device = sdev.device
     nv, nh = sdev.n_v, sdev.n_h
     specs = motor_specs(sdev, catalogue)
     stall = np.array([s.stall_torque for s in specs])
-    slope = stall / np.array([s.no_load_speed for s in specs])
+    slope = stall / np.array([s.no_load_speed for s in specs]) if specs else stall
     S = ca.DM(sdev.motor_selection)
     motor_rows = [device.joint_index(m.joint) for m in device.motors]
     k, q0, F = springs if springs is not None else sdev.default_spring_values()
     guess = _Guess(Loop(sdev), (k, q0, F))
     names, eq = tuple(device.coordinate_names), tuple(device.equation_names)
+    labels = spring_labels(device)
+    free_springs = spring_bounds is not None and len(labels) > 0
+    parameters = ()
+    if free_springs:
+        n_t, n_g = len(device.torsion_springs), len(device.tension_springs)
+        b = spring_bounds
+        lower = np.r_[np.full(n_t, b.stiffness[0]), np.full(n_t, b.rest_angle[0]), np.full(n_g, b.force[0])]
+        upper = np.r_[np.full(n_t, b.stiffness[1]), np.full(n_t, b.rest_angle[1]), np.full(n_g, b.force[1])]
+        start = np.clip(np.r_[k, q0, F], lower, upper)
+        parameters = (ParameterBlock("springs", labels, lower, upper, lambda sample: start[None, :],
+                                     scale=np.r_[np.ones(2 * n_t), np.full(n_g, 100.0)]),)
+
+    def spring_values(pt):
+        return split_springs(device, pt["springs"]) if free_springs else (k, q0, F)
 
     def block(label, labels, lower, upper, scale=1.0, columns=None):
         return AlgebraicBlock(label, labels, lower, upper, lambda sample: guess(sample, label), scale=scale,
@@ -83,10 +150,15 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
               block("qdd_E", names, -np.inf, np.inf, scale=10.0),
               block("lambda_I", eq, -np.inf, np.inf, scale=10.0),
               block("lambda_A", eq, -np.inf, np.inf, scale=10.0))
-    torques = ControlBlock("Q_A", tuple(m.name for m in device.motors), -stall, stall,
-                           lambda sample: np.zeros((len(sample["time"]), len(device.motors))),
-                           columns=tuple(f"{m.name}_motor_torque" for m in device.motors),
-                           sto_columns=tuple(f"{m.name}_motor_moment" for m in device.motors))
+    controls = ()
+    if specs:
+        controls = (ControlBlock("Q_A", tuple(m.name for m in device.motors), -stall, stall,
+                                 lambda sample: np.zeros((len(sample["time"]), len(device.motors))),
+                                 columns=tuple(f"{m.name}_motor_torque" for m in device.motors),
+                                 sto_columns=tuple(f"{m.name}_motor_moment" for m in device.motors)),)
+
+    def motor_forces(pt):
+        return S @ pt["Q_A"] if specs else ca.DM.zeros(nv)
 
     def jacobians(pt):
         return sdev.loop_jacobians(pt["q"], pt["q_E"])
@@ -105,7 +177,7 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
 
     def actuation(pt):
         _, _, h_v = jacobians(pt)
-        return h_v.T @ pt["lambda_A"] - (S @ pt["Q_A"] + sdev.spring_forces(pt["q_E"], k, q0, F))
+        return h_v.T @ pt["lambda_A"] - (motor_forces(pt) + sdev.spring_forces(pt["q_E"], *spring_values(pt)))
 
     def torque_speed(pt):
         tau, omega = pt["Q_A"], ca.vertcat(*[pt["qd_E"][i] for i in motor_rows])
@@ -117,18 +189,23 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
                    PathConstraint("loop_velocity", velocity, zeros_h, zeros_h),
                    PathConstraint("loop_acceleration", acceleration, zeros_h, zeros_h),
                    PathConstraint("brace_inertial", inertial, zeros_v, zeros_v),
-                   PathConstraint("brace_actuation", actuation, zeros_v, zeros_v),
-                   PathConstraint("motor_torque_speed", torque_speed, np.full(4 * len(specs), -np.inf),
-                                  np.zeros(4 * len(specs))))
+                   PathConstraint("brace_actuation", actuation, zeros_v, zeros_v))
+    if specs:
+        constraints += (PathConstraint("motor_torque_speed", torque_speed, np.full(4 * len(specs), -np.inf),
+                                       np.zeros(4 * len(specs))),)
     dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_I"]),
                 Dynamics(f"{name}_motors_springs", APPLIED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_A"]))
-    term = Term("A", motor_weight, lambda pt: ca.sumsqr(pt["Q_A"]))
+    terms = (Term("A", motor_weight, lambda pt: ca.sumsqr(pt["Q_A"])),) if specs else ()
 
     def motor_responses(sol) -> dict:
+        out = {"springs": dict(zip(labels, (sol.trajectory.parameters["springs"][:, 0] if free_springs
+                                            else np.r_[k, q0, F]).tolist()))}
+        if not specs:
+            return {**out, "motor_rms_torque_nm": {}, "motor_rms_over_nominal": {}}
         tau = sol.trajectory.controls_at_points("Q_A")
         rms = np.sqrt(np.mean(tau**2, axis=1))
-        return {"motor_rms_torque_nm": {m.name: float(r) for m, r in zip(device.motors, rms)},
+        return {**out, "motor_rms_torque_nm": {m.name: float(r) for m, r in zip(device.motors, rms)},
                 "motor_rms_over_nominal": {m.name: float(r / s.nominal_torque) for m, r, s in zip(device.motors, rms, specs)}}
 
-    return Part(name, algebraic=blocks, controls=(torques,), terms=(term,), dynamics=dynamics,
+    return Part(name, algebraic=blocks, controls=controls, parameters=parameters, terms=terms, dynamics=dynamics,
                 constraints=constraints, responses=(motor_responses,))

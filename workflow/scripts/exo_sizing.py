@@ -1,0 +1,9 @@
+"""Rule exo_sizing: the trials' records -> sizing.csv (one row per trial) and sizing_tasks.csv."""
+from exomuscle.core.logs import setup
+
+setup(snakemake.log[0])
+from exomuscle.exo.sizing_stage import sizing_table  # noqa: E402
+
+p = snakemake.params
+sizing_table(list(snakemake.input.records), p.reference, p.user_joints, snakemake.output.sizing,
+             snakemake.output.tasks)
