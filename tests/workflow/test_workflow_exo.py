@@ -45,3 +45,53 @@ def test_exact_reruns(run):
     assert planned(run, "exo", {"exo": {"figure": {"frames_per_task": 3}}}) == {"exo_figure": 1, "exo": 1}
     jobs = planned(run, "exo", {"exo": {"customisation": {"p_dist": 2.0}}})
     assert jobs == {"exo_customise": 1, "exo_braces": 1, "exo_figure": 1, "exo": 1}
+
+
+SIZING = {"run": ["control", "elbow", "elbow_s1", "elbow_s2"], "n_intervals": 3, "codegen": False,
+          "trials": {"elbow": {"motors": {"elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350"},
+                               "springs": ["elbow_spring"]},
+                     "elbow_s1": {"select": "springs", "basis": "elbow"},
+                     "elbow_s2": {"select": "motors", "basis": "elbow_s1"}}}
+
+
+@pytest.fixture(scope="module")
+def sized(tmp_path_factory) -> Path:
+    return run_tiny(tmp_path_factory.mktemp("workflow_exo_sizing"),
+                    {**TINY, "exo": {**TINY["exo"], "sizing": SIZING}}, "exo_sizing")
+
+
+def test_the_sizing_table(sized):
+    """One row per trial; the elbow trials lower the elbow's RMS torque against the Control; S1 fixes the spring at
+    the elbow trial's optimum rounded down; S2 mounts the catalogue's motors its demand selects."""
+    import json
+
+    out = sized / "results" / "exo" / "tinyexo"
+    table = pd.read_csv(out / "sizing.csv").set_index("trial")
+    assert list(table.index) == SIZING["run"]
+    assert table["statuses"].str.startswith("es:").all() and table["converged"].all()
+    assert not table.loc["control", "success"] and pd.isna(table.loc["control", "motors"])
+    for trial in ("elbow", "elbow_s1", "elbow_s2"):
+        assert table.loc[trial, "elbow_flexion_reduction_pct"] > 50
+        assert table.loc[trial, "motor_elbow_flexion_peak_usage"] <= 1 + 1e-6
+        assert table.loc[trial, "success"] == (table.loc[trial, ["lowers_user_torque", "motors_below_nominal",
+                                                                 "motors_inside_limit", "converged"]].all())
+    assert table.loc["control", "device_mass_kg"] < table.loc["elbow", "device_mass_kg"]
+    elbow = json.loads((out / "sizing" / "elbow.json").read_text())
+    s1 = json.loads((out / "sizing" / "elbow_s1.json").read_text())
+    s2 = json.loads((out / "sizing" / "elbow_s2.json").read_text())
+    k = elbow["tasks"]["es"]["springs"]["elbow_spring_stiffness"]
+    assert elbow["springs_free"] and not s1["springs_free"]
+    assert s1["selected_springs"]["elbow_spring"]["stiffness"] == pytest.approx(np.floor(k / 0.05 + 1e-9) * 0.05)
+    assert s1["tasks"]["es"]["springs"]["elbow_spring_stiffness"] == s1["selected_springs"]["elbow_spring"]["stiffness"]
+    assert s2["selected_springs"] == s1["selected_springs"]
+    assert s2["motors"] == {slot: s["model"] for slot, s in s2["motor_selection"].items()}
+    tasks = pd.read_csv(out / "sizing_tasks.csv")
+    assert len(tasks) == len(SIZING["run"]) and set(tasks["task"]) == {"es"}
+
+
+def test_sizing_reruns_follow_the_trial_chain(sized):
+    assert planned(sized, "exo_sizing", {}) == {}
+    changed = {**SIZING, "trials": {**SIZING["trials"], "elbow": {"motors": {"elbow_flexion": "XM540-W270"},
+                                                                  "springs": ["elbow_spring"]}}}
+    jobs = planned(sized, "exo_sizing", {"exo": {"sizing": changed}})
+    assert jobs == {"exo_sizing_trial": 3, "exo_sizing": 1}  # the elbow chain, not the control
