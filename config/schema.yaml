@@ -1229,6 +1229,10 @@ properties:
             description: Compile the point functions to C (the OCP's compile cache).
             type: boolean
             default: true
+          shared_springs:
+            description: A trial that frees its springs solves every task in one NLP sharing them (one spring set, ocp.shared); false solves each task on its own (one optimum per task, then the selection's conservative choice).
+            type: boolean
+            default: true
           ipopt:
             description: IPOPT options over the engine's defaults.
             type: object

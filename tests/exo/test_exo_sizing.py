@@ -206,3 +206,30 @@ def test_the_time_rms_is_the_quadratures():
     assert time_rms(np.full((1, grid.n_points), 3.0), grid.quadrature)[0] == pytest.approx(3.0, rel=1e-12)
     x = np.sin(np.pi * grid.t_points)[None, :]
     assert time_rms(x, grid.quadrature)[0] == pytest.approx(1 / np.sqrt(2), rel=1e-6)
+
+
+@pytest.mark.slow
+def test_a_trial_with_free_springs_shares_them_over_its_tasks(study, model, efe_data, catalogue):
+    """Two motions (the halves of E.FE, 2 intervals each) sized together: one elbow spring for both, recorded on
+    each task; solved apart they would differ (shared_springs false gives one optimum per task)."""
+    from exomuscle.exo.sizing import solve_trial
+    from exomuscle.ocp.task_data import TaskData
+
+    n, d = len(efe_data.time) // 2, efe_data
+    tasks = {name: TaskData(d.time[s], d.q[s], d.qd[s], d.qdd[s], d.tau[s], d.gravity[s], d.names)
+             for name, s in (("first", slice(0, n + 1)), ("second", slice(n, None)))}
+    trial = Trial("sprung", {"elbow_flexion": "XH540-W270"}, ("elbow_spring",))
+    settings = SizingSettings(n_intervals=2, codegen=False, ipopt={"tol": 1e-8})
+    shared = solve_trial(model, tasks, study[0], trial, dict(trial.motors), settings, catalogue)
+    assert shared["springs_shared"] and all(r["success"] for r in shared["tasks"].values())
+    assert shared["tasks"]["first"]["springs"] == shared["tasks"]["second"]["springs"]
+    apart = solve_trial(model, tasks, study[0], trial, dict(trial.motors), replace(settings, shared_springs=False),
+                        catalogue)
+    assert not apart["springs_shared"]
+    k = [apart["tasks"][t]["springs"]["elbow_spring_stiffness"] for t in ("first", "second")]
+    q0 = [apart["tasks"][t]["springs"]["elbow_spring_rest_angle"] for t in ("first", "second")]
+    assert abs(k[0] - k[1]) + abs(q0[0] - q0[1]) > 1e-3
+    # sharing is a constraint: the summed objective cannot beat the tasks' own optima
+    w = {"T": settings.weights["p_T"], "Q": settings.weights["p_Q"], "A": settings.weights["p_A"]}
+    total = lambda r: sum(w[k] * t["objective"][k] for t in r["tasks"].values() for k in w)  # noqa: E731
+    assert total(shared) >= total(apart) * (1 - 1e-6)

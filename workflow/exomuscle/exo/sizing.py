@@ -6,9 +6,11 @@ when the trial frees them, the springs' k, q0 and F_TGS are one parameter block 
 variables). The objective is p_T T + p_Q Q (Eq. 5.6) plus the device part's small p_A ∫|Q_A|², which only makes
 the over-actuated motor torques unique.
 
-The tasks are solved one by one: the engine builds one NLP per motion, so a trial that frees the springs gets one
-optimal set per task; the spring selection (sizing_selection.select_springs) then picks one set for all tasks,
-conservatively, and the selected trials solve with it fixed.
+A trial that frees the springs solves its tasks together (`shared_springs`, the default): one NLP over every
+task's OCP sharing the springs block (ocp.shared), so one spring set serves ES, ZC and AR as in the study. With
+`shared_springs: false` each task is solved on its own and has its own optimum; the spring selection
+(sizing_selection.select_springs) then picks one set for all tasks, conservatively. Trials with fixed springs
+solve task by task (nothing couples them).
 
 RMS values are time RMS over the collocation points (the Radau quadrature), sqrt(∫ x² dt / T), per task and over
 the tasks together (Σ ∫ x² dt / Σ T).
@@ -29,6 +31,7 @@ from exomuscle.exo.symbolic import SymbolicDevice
 from exomuscle.model.definition import Model
 from exomuscle.model.symbolic import SymbolicModel
 from exomuscle.ocp.engine import OCP, Solution
+from exomuscle.ocp.shared import SharedParameters
 from exomuscle.ocp.study_models import OCPSettings, StudyModel
 from exomuscle.ocp.task_data import TaskData
 
@@ -47,6 +50,7 @@ class SizingSettings:
     ipopt: Mapping = field(default_factory=dict)
     spring_bounds: SpringBounds = SpringBounds()
     codegen: bool = True
+    shared_springs: bool = True
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> "SizingSettings":
@@ -60,7 +64,7 @@ class SizingSettings:
             raise ValueError(f"exo.sizing.n_intervals must be at least 1, got {cfg.get('n_intervals')}")
         return cls({k: float(v) for k, v in weights.items()}, int(cfg.get("n_intervals", 20)),
                    dict(cfg.get("ipopt", {})), SpringBounds.from_config(cfg.get("spring_bounds", {})),
-                   bool(cfg.get("codegen", True)))
+                   bool(cfg.get("codegen", True)), bool(cfg.get("shared_springs", True)))
 
     def ocp_settings(self) -> OCPSettings:
         return OCPSettings(model="aom", n_intervals=self.n_intervals, ipopt=dict(self.ipopt), codegen=self.codegen)
@@ -71,16 +75,25 @@ def time_rms(values: np.ndarray, quadrature: np.ndarray) -> np.ndarray:
     return np.sqrt(np.asarray(values, float) ** 2 @ quadrature / quadrature.sum())
 
 
-def solve_task(model: Model, data: TaskData, device: Device, settings: SizingSettings, free_springs: bool,
-               catalogue: Mapping[str, MotorSpec], user: SymbolicModel | None = None) -> tuple[OCP, Solution]:
+def build_task_ocp(model: Model, data: TaskData, device: Device, settings: SizingSettings, free_springs: bool,
+                   catalogue: Mapping[str, MotorSpec], user: SymbolicModel | None = None) -> OCP:
     """One trial's OCP on one task: the AOM with the device part (springs free or fixed at the device's)."""
     ocp_settings = settings.ocp_settings()
     arm = StudyModel(model, ocp_settings)
     sdev = SymbolicDevice(device, user or arm.sym)
     part = device_part(sdev, catalogue=catalogue, spring_bounds=settings.spring_bounds if free_springs else None)
-    ocp = OCP(arm.problem().with_part(part, name=f"aom+{device.name}"), data, ocp_settings.transcription())
-    weights = {k: v for k, v in settings.weights.items() if k in ocp.weight_names}
-    return ocp, ocp.solve(weights)
+    return OCP(arm.problem().with_part(part, name=f"aom+{device.name}"), data, ocp_settings.transcription())
+
+
+def solve_task(model: Model, data: TaskData, device: Device, settings: SizingSettings, free_springs: bool,
+               catalogue: Mapping[str, MotorSpec], user: SymbolicModel | None = None) -> tuple[OCP, Solution]:
+    ocp = build_task_ocp(model, data, device, settings, free_springs, catalogue, user)
+    return ocp, ocp.solve(weights_of(ocp, settings))
+
+
+def weights_of(ocp: OCP, settings: SizingSettings) -> dict[str, float]:
+    """The sizing's weights the problem has terms for (a device without motors has no p_A)."""
+    return {k: v for k, v in settings.weights.items() if k in ocp.weight_names}
 
 
 def task_figures(ocp: OCP, sol: Solution, device: Device, catalogue: Mapping[str, MotorSpec]) -> dict:
@@ -136,13 +149,21 @@ def solve_trial(model: Model, tasks: Mapping[str, TaskData], base: Device, trial
     `selected_springs` are the trial's own or its selection's; springs are free unless selected."""
     device = trial_device(base, model, motors, catalogue, trial_springs(trial, base, selected_springs))
     free = bool(trial.springs) and selected_springs is None
+    shared = free and settings.shared_springs and len(tasks) > 1
     user = SymbolicModel(model)
     record = {"trial": trial.name, "select": trial.select, "basis": trial.basis, "motors": dict(motors),
-              "springs_mounted": list(trial.springs), "springs_free": free,
+              "springs_mounted": list(trial.springs), "springs_free": free, "springs_shared": shared,
               "selected_springs": {k: dict(v) for k, v in (selected_springs or {}).items()},
               "device_mass_kg": device.mass,
               "motor_mass_kg": float(sum(catalogue[m].mass for m in motors.values())), "tasks": {}}
-    for task in sorted(tasks):
+    names = sorted(tasks)
+    if shared:
+        ocps = [build_task_ocp(model, tasks[t], device, settings, True, catalogue, user) for t in names]
+        sols = SharedParameters(ocps).solve(weights_of(ocps[0], settings))
+        for t, ocp, sol in zip(names, ocps, sols):
+            record["tasks"][t] = task_figures(ocp, sol, device, catalogue)
+        return record
+    for task in names:
         ocp, sol = solve_task(model, tasks[task], device, settings, free, catalogue, user)
         record["tasks"][task] = task_figures(ocp, sol, device, catalogue)
     return record
