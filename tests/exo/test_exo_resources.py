@@ -43,7 +43,8 @@ def test_the_mass_breakdown_sums_to_the_studys_figures():
 
 def test_link_inertias_are_physical_and_sum_to_the_device_mass(study):
     device, _, _ = study
-    assert device.mass == pytest.approx(STUDY_DEVICE_MASS_KG, abs=1e-9)
+    # the segment parts' masses follow the device's lengths, which the table rounds to 0.1 mm (measured 3.1e-5 kg)
+    assert device.mass == pytest.approx(STUDY_DEVICE_MASS_KG, abs=1e-4)
     for link, body in device.inertia.items():
         moments = np.linalg.eigvalsh(np.asarray(body.inertia))
         assert moments.min() > 0, link
@@ -51,3 +52,25 @@ def test_link_inertias_are_physical_and_sum_to_the_device_mass(study):
     arm_borne = sum(b.mass for link, b in device.inertia.items() if link != "back_brace")
     print(f"arm-borne device mass {arm_borne:.3f} kg of {device.mass:.3f} kg")
     assert 2.0 < arm_borne < 2.6
+
+
+def test_segment_masses_follow_the_customised_lengths(model, study):
+    """Every dimension 10 % longer: each bar along a segment weighs its table mass times its new length over the
+    table's; nothing else changes (a customised device's links weigh what their lengths make them)."""
+    from exomuscle.exo.architecture import study_device
+    from exomuscle.exo.dimensions import initial_dimensions
+    from exomuscle.exo.masses import LENGTH_SHAPES
+
+    device = study[0]
+    dims = initial_dimensions(model)
+    longer = study_device(model, initial_dimensions(model, {n: 1.1 * d.value for n, d in dims.items()}))
+    table = load_breakdown()
+    expected = 0.0
+    for row in table.itertuples():
+        if row.shape in LENGTH_SHAPES and row.placement in ("segment", "ground_segment"):
+            start, end = (np.asarray(v, float) for v in longer.info["anchors"][row.link][row.placement])
+            expected += row.mass_kg * (np.linalg.norm(end - start) / row.size_3_m - 1)
+            start0, end0 = (np.asarray(v, float) for v in device.info["anchors"][row.link][row.placement])
+            expected -= row.mass_kg * (np.linalg.norm(end0 - start0) / row.size_3_m - 1)
+    assert expected > 0.03  # the links are 10 % longer: about a tenth of their ~0.7 kg
+    assert longer.mass - device.mass == pytest.approx(expected, abs=1e-12)

@@ -9,7 +9,11 @@ the link's main segment, `joint` is the link's own pivot, `box` its origin, or a
 - bar and tube: along their segment (bar: axial moment m(w² + t²)/12, transverse m(L² + (w² + t²)/2)/12);
 - box, catalogue: axis-aligned box of its three sizes; disc, annulus, coil, shell: about the axis of the link's
   own joint (shell: the link's segment direction), thick ring or thin shell formulas.
-Masses are those of the default subject's dimensions (the lengths in the table): a customised device keeps them.
+A part spanning a segment (bar, tube or shell placed on `segment` or `ground_segment`; not a brace's cuff) follows the device's dimensions: its mass is the
+table's scaled by the segment's length on this device over the table's length (size_3_m: density × cross-section ×
+length), so a customised device's links weigh what their customised lengths make them; everything else (motors,
+springs, braces, hardware, the balance row) keeps the table's mass. On the default subject's initial dimensions
+the lengths are the table's, and the device weighs the study's 3.5 kg.
 """
 from __future__ import annotations
 
@@ -26,6 +30,7 @@ STUDY_DEVICE_MASS_KG = 3.5      # per side, the study (chapter 5.1)
 STUDY_MOTOR_SHARE = 0.22        # motors' share of it, the study
 SHAPES = ("bar", "box", "tube", "annulus", "shell", "disc", "coil", "catalogue")
 FOUR_BAR_ONLY_LINKS = ("fe_crank", "fe_coupler")
+LENGTH_SHAPES = ("bar", "tube", "shell")  # shapes whose size_3_m is their length along a segment
 FOUR_BAR_ONLY_PLACEMENTS = ("motor:shoulder_flexion_rear", "ground_segment")
 
 
@@ -130,6 +135,8 @@ def link_inertias(table: pd.DataFrame, anchors: dict, origins: dict, joints, fle
         if row.shape == "shell" and "segment" in own and end is None:
             seg = own["segment"]
             axis = np.asarray(seg[1]) - np.asarray(seg[0])
+        if end is not None and row.shape in LENGTH_SHAPES and row.placement.endswith("segment"):
+            row = row._replace(mass_kg=row.mass_kg * float(np.linalg.norm(end - start)) / row.size_3_m)
         parts.setdefault(link, []).append((row.mass_kg, *component_inertia(row, start, end, axis)))
     out = {}
     for link, items in parts.items():
