@@ -1166,6 +1166,17 @@ properties:
             type: number
             exclusiveMinimum: 0
             default: 1.0e-5
+          continuity_joints:
+            description: "Device joints whose change between consecutive frames of one task the NLP bounds (the study's continuity constraint; default the redundant yaw chain q2-q4, which could otherwise close a frame on another branch than its neighbours)."
+            type: array
+            items: {type: string}
+            uniqueItems: true
+            default: [girdle_yaw_1, girdle_yaw_2, girdle_yaw_3]
+          continuity_max_step_rad:
+            description: The largest change of each continuity joint between consecutive frames of a task in the NLP (rad).
+            type: number
+            minimum: 0
+            default: 0.5
           ipopt:
             description: IPOPT options over the customisation's defaults (tol 1e-8, mumps_scaling 0)
             additionalProperties: true

@@ -100,3 +100,31 @@ def test_the_customised_device_closes_along_every_task_in_range_and_clear(custom
         ev = custom.evaluate(frames, report.q_v, result["l"])
         assert ev["gaps"].min() > -1e-6, (task, custom.gap_labels[int(np.argmin(ev["gaps"].min(axis=0)))])
         assert np.abs(ev["d"][:, 5:7]).max() < 1e-9  # the shoulder axes through GH on the exact closure
+
+
+def test_continuity_bounds_the_yaw_joints_step_between_a_tasks_frames(model, sym):
+    """Two frames of ES far apart, every dimension fixed (each frame's penalised closure alone): free, the yaw chain
+    turns between them by more than 0.05 rad; with continuity_max_step 0.01 rad it turns by at most that, and with
+    the two frames in different tasks (segments [1, 1]) the bound does not apply."""
+    from exomuscle.exo.dimensions import initial_dimensions as dims_of
+
+    l0 = np.array(list(dimension_values(dims_of(model)).values()))
+    _, q_task = joint_trajectory(model, "es", 100.0)
+    q_u = q_task[[0, 250]]
+    loop = Loop(SymbolicDevice(study_device(model, inertia={}), sym))
+    q_v0 = loop.solve_path(q_u)
+    yaw = ["girdle_yaw_1", "girdle_yaw_2", "girdle_yaw_3"]
+    steps = {}
+    for label, joints, segments in (("free", (), None), ("bounded", tuple(yaw), None), ("apart", tuple(yaw), [1, 1])):
+        settings = CustomisationSettings(fixed=tuple(NAMES), regularisation=0.0, continuity_joints=joints,
+                                         continuity_max_step=0.01)
+        custom = Customisation(model, sym, settings)
+        result = custom.solve(q_u, q_v0, l0, segments)
+        assert result["success"], (label, result["status"])
+        rows = [custom.device.joint_index(n) for n in yaw]
+        steps[label] = np.abs(result["q_v"][1, rows] - result["q_v"][0, rows]).max()
+    assert steps["free"] > 0.05
+    assert steps["bounded"] <= 0.01 + 1e-8
+    assert steps["apart"] == pytest.approx(steps["free"], abs=1e-6)
+    with pytest.raises(KeyError, match="no device joints"):
+        Customisation(model, sym, CustomisationSettings(continuity_joints=("knee",)))

@@ -9,6 +9,12 @@ residual at the optimum is the closure the device gives up, with its joints held
 body: the brace error the penalty formulation tolerates (the study's 5.70 mm). The exact closure of the customised
 device (Newton, `loop.Loop`) is checked separately on every frame.
 
+Continuity (the study's "continuity between specific exoskeleton joints", chapter 5.1.2): the frames of one task
+follow each other, so each of `continuity_joints` may change by at most `continuity_max_step` (rad) between
+consecutive frames of a task in the NLP. Every frame's q_v is otherwise free, and the redundant yaw chain (q2-q4)
+could close a frame on another branch than its neighbours (a device that jumps between frames); the bound keeps
+the chain on one branch along the task. Frames of different tasks are not tied.
+
 A small regularisation p_reg Σ((l − l_ini)/l_ini)² keeps the dimensions nothing else sees (the forearm module's,
 the four-bar's lengths away from the stroke's bounds) at their initial values, so the optimum is unique.
 """
@@ -47,6 +53,8 @@ class CustomisationSettings:
     landmarks: dict = field(default_factory=lambda: {"c7": "C7", "ts": "SCAP_TS"})
     volumes: BodyVolumes = BodyVolumes()
     smoothing: float = 1.0e-5  # m, the ε of the distances' smooth norms
+    continuity_joints: tuple[str, ...] = ("girdle_yaw_1", "girdle_yaw_2", "girdle_yaw_3")
+    continuity_max_step: float = 0.5  # rad between consecutive frames of one task
     ipopt: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -74,6 +82,10 @@ class CustomisationSettings:
             out["yaw_reach_fraction"] = float(cfg["yaw_reach_fraction"])
         if "smoothing_m" in out:
             out["smoothing"] = out.pop("smoothing_m")
+        if "continuity_joints" in out:
+            out["continuity_joints"] = tuple(out["continuity_joints"])
+        if "continuity_max_step_rad" in out:
+            out["continuity_max_step"] = float(out.pop("continuity_max_step_rad"))
         if stroke is not None:
             out["gas_spring_length"] = tuple(float(x) for x in stroke)
         vol = dict(vol)
@@ -122,6 +134,14 @@ class Customisation:
                                  ["L_c", "D", "h", "d", "gaps", "parallel", "spring_length", "stretch"])
         self.exact_distances = ca.Function("distances", args, [self.proximity.distances(smooth=False)])
         self.lower, self.upper = device.lower, device.upper
+        unknown = [n for n in settings.continuity_joints if n not in device.coordinate_names]
+        if unknown:
+            raise KeyError(f"exo.customisation.continuity_joints: no device joints {unknown}; joints: "
+                           f"{device.coordinate_names}")
+        if settings.continuity_max_step < 0:
+            raise ValueError(f"exo.customisation.continuity_max_step_rad must be >= 0, got "
+                             f"{settings.continuity_max_step}")
+        self.continuity_rows = [device.joint_index(n) for n in settings.continuity_joints]
 
     # --- bounds on the dimensions ---------------------------------------------------------------------------
     def dimension_bounds(self, l0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -138,12 +158,23 @@ class Customisation:
         return self.l[i] - self.l[k] / 2
 
     # --- the NLP ----------------------------------------------------------------------------------------------
-    def solve(self, q_u: np.ndarray, q_v0: np.ndarray, l0: np.ndarray) -> dict:
+    def continuity_pairs(self, segments: list[int] | None, n: int) -> list[tuple[int, int]]:
+        """Consecutive frames (k, k+1) of each task, the frames stacked task after task (`segments`: each task's
+        frame count; None: one task)."""
+        segments = [n] if segments is None else list(segments)
+        if sum(segments) != n or min(segments, default=1) < 1:
+            raise ValueError(f"segments {segments} do not split the {n} frames into tasks")
+        starts = np.concatenate([[0], np.cumsum(segments)[:-1]])
+        return [(int(a) + k, int(a) + k + 1) for a, m in zip(starts, segments) for k in range(m - 1)]
+
+    def solve(self, q_u: np.ndarray, q_v0: np.ndarray, l0: np.ndarray, segments: list[int] | None = None) -> dict:
         """Eq. 5.1 over frames q_u (N, n_u) from q_v0 (N, n_v) and l0 (the initial dimensions, also the
-        regularisation's centre and the bounds' reference). Returns l, q_v, the objective's terms, IPOPT's record."""
+        regularisation's centre and the bounds' reference); `segments` splits the frames into tasks for the
+        continuity bounds. Returns l, q_v, the objective's terms, IPOPT's record."""
         s = self.settings
         q_u, q_v0 = np.atleast_2d(q_u), np.atleast_2d(q_v0)
         n, nv, nl = q_u.shape[0], self.sdev.n_v, len(self.names)
+        pairs = self.continuity_pairs(segments, n) if self.continuity_rows else []
         L = ca.MX.sym("l", nl)
         Qv = ca.MX.sym("q_v", nv, n)
         Qu = ca.MX.sym("q_u", q_u.shape[1], n)
@@ -154,11 +185,13 @@ class Customisation:
         loop_term, dist_term = s.p_loop * ca.sum2(L_c), s.p_dist * ca.sum2(D)
         f = loop_term + dist_term + reg
         yaw = ca.Function("yaw", [self.l], [self._global_constraint()])(L)
-        g = ca.vertcat(ca.vec(gaps), ca.vec(parallel), ca.vec(spring), ca.vec(stretch), yaw)
+        steps = [Qv[r, b] - Qv[r, a] for a, b in pairs for r in self.continuity_rows]
+        g = ca.vertcat(ca.vec(gaps), ca.vec(parallel), ca.vec(spring), ca.vec(stretch), yaw, *steps)
+        step = np.full(len(steps), s.continuity_max_step)
         lbg = np.concatenate([np.full(gaps.numel(), s.clearance), np.zeros(parallel.numel()),
-                              np.full(n, s.gas_spring_length[0]), np.zeros(n), [s.yaw_reach_margin]])
+                              np.full(n, s.gas_spring_length[0]), np.zeros(n), [s.yaw_reach_margin], -step])
         ubg = np.concatenate([np.full(gaps.numel(), np.inf), np.zeros(parallel.numel()),
-                              np.full(n, s.gas_spring_length[1]), np.full(n, s.yaw_reach_fraction), [np.inf]])
+                              np.full(n, s.gas_spring_length[1]), np.full(n, s.yaw_reach_fraction), [np.inf], step])
         lbl, ubl = self.dimension_bounds(l0.copy())
         x = ca.vertcat(L, ca.vec(Qv))
         lbx = np.concatenate([lbl, np.tile(self.lower, n)])

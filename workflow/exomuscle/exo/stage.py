@@ -71,7 +71,7 @@ def customise(inputs: dict[str, dict], exo_cfg: dict, lab_up_axis: str, gravity_
         picked[task] = subsample(len(data.time), settings.frames_per_task)
         q_u.append(data.q[picked[task]])
         q_v0.append(q_v[picked[task]])
-    result = custom.solve(np.vstack(q_u), np.vstack(q_v0), l0)
+    result = custom.solve(np.vstack(q_u), np.vstack(q_v0), l0, [len(picked[t]) for t in tasks])
     log.info("customisation over %d frames: %s, %d iterations, %.1f s, loop term %.3g, distance term %.4g",
              result["frames"], result["status"], result["iter_count"], result["wall_s"], result["loop_term"],
              result["distance_term"])
@@ -145,7 +145,9 @@ def customise(inputs: dict[str, dict], exo_cfg: dict, lab_up_axis: str, gravity_
     record["frames_per_task"] = {t: [int(i) for i in idx] for t, idx in picked.items()}
     record["frame_solves"] = {s: statuses.count(s) for s in sorted(set(statuses))}
     record["settings"] = {"p_loop": settings.p_loop, "p_dist": settings.p_dist, "alpha": list(settings.alpha),
-                          "regularisation": settings.regularisation, "fixed": list(settings.fixed)}
+                          "regularisation": settings.regularisation, "fixed": list(settings.fixed),
+                          "continuity_joints": list(settings.continuity_joints),
+                          "continuity_max_step_rad": settings.continuity_max_step}
     write_text_atomic(out["record"], json.dumps(record, indent=1) + "\n")
     return record
 
