@@ -1246,6 +1246,7 @@ properties:
             default: true
           ipopt:
             description: IPOPT options over the engine's defaults.
+            additionalProperties: true
             type: object
             default: {tol: 1.0e-8, max_iter: 3000}
           spring_bounds:
@@ -1270,13 +1271,13 @@ properties:
           trials:
             description: "The design (Table 5.1), in order: each trial mounts `motors` (slot -> catalogue model; the study's -R3 names accepted; slots shoulder_abduction, shoulder_flexion_front, shoulder_flexion_rear, elbow_flexion, pro_sup) and `springs` (shoulder_abduction_spring, flexion_gas_spring, elbow_spring, free in the OCP), or derives both from an earlier trial `basis` with `select`: springs (S1) or motors (S2)."
             type: object
-            default: {}
+            default: {"control": {}, "a1": {"motors": {"pro_sup": "XC430-W150-R3"}}, "a2": {"motors": {"elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}}, "a3": {"motors": {"elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["elbow_spring"]}, "a4": {"motors": {"shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["elbow_spring"]}, "a5": {"motors": {"shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["flexion_gas_spring", "elbow_spring"]}, "a6": {"motors": {"shoulder_abduction": "XH540-W270", "shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["flexion_gas_spring", "elbow_spring"]}, "a7": {"motors": {"shoulder_abduction": "XH540-W270", "shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["shoulder_abduction_spring", "flexion_gas_spring", "elbow_spring"]}, "s1": {"select": "springs", "basis": "a7"}, "s2": {"select": "motors", "basis": "s1"}}
             additionalProperties:
               type: object
               additionalProperties: false
               description: One trial.
               properties:
-                motors: {description: "Motor slot -> catalogue model.", type: object, additionalProperties: {type: string}}
+                motors: {description: "Motor slot -> catalogue model.", type: object, additionalProperties: {type: string, description: "A catalogue model (resources/exo/motors.csv)."}}
                 springs: {description: "Springs mounted (free decision variables).", type: array, items: {type: string}, uniqueItems: true}
                 select: {description: "none, springs (S1) or motors (S2).", type: string, enum: [none, springs, motors]}
                 basis: {description: "The trial a derived trial selects from.", type: string}

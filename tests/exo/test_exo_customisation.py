@@ -72,7 +72,7 @@ def customised(model, sym):
         idx = subsample(len(q), settings.frames_per_task)
         q_u.append(q[idx])
         q_v.append(loop0.solve_path(q)[idx])
-    result = custom.solve(np.vstack(q_u), np.vstack(q_v), l0)
+    result = custom.solve(np.vstack(q_u), np.vstack(q_v), l0, [len(q) for q in q_u])  # continuity within a task
     return custom, result, dims0, tasks, np.vstack(q_u)
 
 
