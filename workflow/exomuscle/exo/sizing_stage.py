@@ -140,13 +140,15 @@ def decide(record: dict, reference: dict, user_joints: list[str]) -> dict:
 
 
 def _springs(record: dict) -> dict:
-    """The springs the trial used: the selected values, or each task's optimum (task-prefixed)."""
+    """The springs the trial used: the selected values, the shared optimum, or each task's (task-prefixed)."""
     if record["selected_springs"]:
         return record["selected_springs"]
     if not record["springs_free"]:
         return {}
     from exomuscle.exo.sizing_selection import springs_by_name
 
+    if record.get("springs_shared"):  # one set for every task
+        return springs_by_name(next(iter(record["tasks"].values()))["springs"])
     return {f"{t}:{s}": v for t, r in sorted(record["tasks"].items()) for s, v in springs_by_name(r["springs"]).items()}
 
 
