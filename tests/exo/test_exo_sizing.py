@@ -229,7 +229,5 @@ def test_a_trial_with_free_springs_shares_them_over_its_tasks(study, model, efe_
     k = [apart["tasks"][t]["springs"]["elbow_spring_stiffness"] for t in ("first", "second")]
     q0 = [apart["tasks"][t]["springs"]["elbow_spring_rest_angle"] for t in ("first", "second")]
     assert abs(k[0] - k[1]) + abs(q0[0] - q0[1]) > 1e-3
-    # sharing is a constraint: the summed objective cannot beat the tasks' own optima
-    w = {"T": settings.weights["p_T"], "Q": settings.weights["p_Q"], "A": settings.weights["p_A"]}
-    total = lambda r: sum(w[k] * t["objective"][k] for t in r["tasks"].values() for k in w)  # noqa: E731
-    assert total(shared) >= total(apart) * (1 - 1e-6)
+    # (no comparison of the objectives: k (q - q0) makes the problem nonconvex, and on this case the shared solve
+    # ended 0.04 % below the sum of the apart ones, so an apart solve stopped at a local optimum)
