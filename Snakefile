@@ -37,6 +37,7 @@ rule all:
         emg_outputs(),
         exo_outputs() if exo_in_all() else [],
         exo_validation_outputs() if exo_validation_in_all() else [],
+        sizing_outputs() if exo_in_all() else [],
         report_figures(),
         published_outputs(),
     default_target: True
@@ -48,7 +49,8 @@ rule all:
 # `snakemake moco` (the functional-task solve beside OpenSim Moco's MocoInverse), `snakemake emg` (the box lift's
 # muscle forces against its EMG, whatever emg.enabled says), `snakemake exo` (the exoskeleton customised to the
 # subject, its loop closure, distances, brace wrenches and figure), `snakemake exo_validation` (the user wearing it,
-# with muscles: Tables 5.2-5.3 and Figures 5.5-5.7).
+# with muscles: Tables 5.2-5.3 and Figures 5.5-5.7), `snakemake exo_sizing` (its dynamic sizing, Table 5.1: one
+# job per trial and sizing.csv).
 rule kinematics:
     input:
         kinematics_outputs(),

@@ -1166,6 +1166,17 @@ properties:
             type: number
             exclusiveMinimum: 0
             default: 1.0e-5
+          continuity_joints:
+            description: "Device joints whose change between consecutive frames of one task the NLP bounds (the study's continuity constraint; default the redundant yaw chain q2-q4, which could otherwise close a frame on another branch than its neighbours)."
+            type: array
+            items: {type: string}
+            uniqueItems: true
+            default: [girdle_yaw_1, girdle_yaw_2, girdle_yaw_3]
+          continuity_max_step_rad:
+            description: The largest change of each continuity joint between consecutive frames of a task in the NLP (rad).
+            type: number
+            minimum: 0
+            default: 0.5
           ipopt:
             description: IPOPT options over the customisation's defaults (tol 1e-8, mumps_scaling 0)
             additionalProperties: true
@@ -1214,6 +1225,93 @@ properties:
             description: "Compile the validation NLP's point functions to C (shared compile cache), as every other OCP job; false evaluates them in CasADi's virtual machine. With the device the compile is long: the tiny study's point Hessian took 631 s at -O0 (its -Og build ran out of its 6 s CPU budget) on 2 cores shared by other jobs, once per cost and subject."
             type: boolean
             default: true
+      sizing:
+        description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing*): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled:
+            description: Put the sizing in the default target (rule all) with the exo stage. Off by default - ten trials, each one NLP over ES, ZC and AR with the device (run `snakemake exo_sizing`).
+            type: boolean
+            default: false
+          run:
+            description: The trials to solve, by name (each a key of `trials`, with the bases it derives from).
+            type: array
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]
+          reference:
+            description: The trial the others' user torques are compared with (the study's Control, the upper limb not supported); it must be in `run`.
+            type: string
+            default: control
+          user_joints:
+            description: The user's coordinates whose RMS torque the sizing must lower (the study's S.AA, S.FE, E.FE, F.PS).
+            type: array
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: [shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup]
+          weights:
+            description: "Objective weights: p_T (tracking, m^-2 s^-1), p_Q (joint torques, N^-2 m^-2 s^-1) of Eq. 5.6 (the AOM's study weights by default) and p_A of the device part's motor-torque term (small: it only makes the over-actuated motor torques unique)."
+            type: object
+            additionalProperties: false
+            default: {p_T: 6.3e+3, p_Q: 1.6e-5, p_A: 1.0e-9}
+            properties:
+              p_T: {description: "Weight of the tracking term T.", type: number, minimum: 0, default: 6.3e+3}
+              p_Q: {description: "Weight of the joint-torque term Q.", type: number, minimum: 0, default: 1.6e-5}
+              p_A: {description: "Weight of the motor-torque term.", type: number, minimum: 0, default: 1.0e-9}
+          n_intervals:
+            description: Collocation intervals of each task's OCP (Radau, degree 3).
+            type: integer
+            minimum: 1
+            default: 20
+          codegen:
+            description: Compile the point functions to C (the OCP's compile cache). Off by default - each trial compiles its own device functions, minutes per trial (the Jacobian alone took 238 s); in CasADi's VM the solves are slower but start at once.
+            type: boolean
+            default: false
+          shared_springs:
+            description: A trial that frees its springs solves every task in one NLP sharing them (one spring set, ocp.shared); false solves each task on its own (one optimum per task, then the selection's conservative choice).
+            type: boolean
+            default: true
+          ipopt:
+            description: IPOPT options over the engine's defaults.
+            additionalProperties: true
+            type: object
+            default: {tol: 1.0e-8, max_iter: 3000}
+          spring_bounds:
+            description: Bounds of the springs when a trial frees them.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              stiffness_nm_per_rad: {description: "[low, high] torsion-spring stiffness (N m/rad).", type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.0, 10.0]}
+              rest_angle_rad: {description: "[low, high] torsion-spring rest angle (rad).", type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-3.1416, 3.1416]}
+              gas_force_n: {description: "[low, high] tension gas-spring force (N).", type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.0, 300.0]}
+          selection:
+            description: "The sizing by selection (exo.sizing_selection): S1's springs, the smallest of the tasks' optima rounded down to a step (the rest angle to the nearest); S2's motors, the lightest catalogue model whose nominal torque and torque-speed line carry the demand by the margin."
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              stiffness_step_nm_per_rad: {description: "Step of the available stiffnesses (N m/rad).", type: number, exclusiveMinimum: 0, default: 0.05}
+              rest_angle_step_deg: {description: "Step of the rest angles (degrees).", type: number, exclusiveMinimum: 0, default: 1.0}
+              force_step_n: {description: "Step of the available gas-spring forces (N).", type: number, exclusiveMinimum: 0, default: 5.0}
+              motor_margin: {description: "Fraction by which a selected motor's nominal torque and torque-speed line must exceed the demand.", type: number, minimum: 0, default: 0.0}
+          trials:
+            description: "The design (Table 5.1), in order: each trial mounts `motors` (slot -> catalogue model; the study's -R3 names accepted; slots shoulder_abduction, shoulder_flexion_front, shoulder_flexion_rear, elbow_flexion, pro_sup) and `springs` (shoulder_abduction_spring, flexion_gas_spring, elbow_spring, free in the OCP), or derives both from an earlier trial `basis` with `select`: springs (S1) or motors (S2)."
+            type: object
+            default: {"control": {}, "a1": {"motors": {"pro_sup": "XC430-W150-R3"}}, "a2": {"motors": {"elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}}, "a3": {"motors": {"elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["elbow_spring"]}, "a4": {"motors": {"shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["elbow_spring"]}, "a5": {"motors": {"shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["flexion_gas_spring", "elbow_spring"]}, "a6": {"motors": {"shoulder_abduction": "XH540-W270", "shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["flexion_gas_spring", "elbow_spring"]}, "a7": {"motors": {"shoulder_abduction": "XH540-W270", "shoulder_flexion_front": "XH540-W270", "shoulder_flexion_rear": "XH540-W270", "elbow_flexion": "XH540-W270", "pro_sup": "XM430-W350-R3"}, "springs": ["shoulder_abduction_spring", "flexion_gas_spring", "elbow_spring"]}, "s1": {"select": "springs", "basis": "a7"}, "s2": {"select": "motors", "basis": "s1"}}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              description: One trial.
+              properties:
+                motors: {description: "Motor slot -> catalogue model.", type: object, additionalProperties: {type: string, description: "A catalogue model (resources/exo/motors.csv)."}}
+                springs: {description: "Springs mounted (free decision variables).", type: array, items: {type: string}, uniqueItems: true}
+                select: {description: "none, springs (S1) or motors (S2).", type: string, enum: [none, springs, motors]}
+                basis: {description: "The trial a derived trial selects from.", type: string}
 
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:
