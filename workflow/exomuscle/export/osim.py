@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from exomuscle.core.io import write_text_atomic
 from exomuscle.export.osim_geometry import bone_components, bone_ends
 from exomuscle.export.osim_muscles import MUSCLE_CLASSES, forceset, wrap_objects
 from exomuscle.export.xmltext import number, sub, vec
@@ -189,13 +190,16 @@ def write_osim(model: Model | str | Path, out: str | Path, variant: str = "corre
     """Write `model` (a Model, or the path of a model.json the kinematics stage writes) to `out` (.osim)."""
     if not isinstance(model, Model):
         model = Model.from_json(model)
-    doc = model_element(model, variant, muscle_class, gravity, name)
+    return write_document(model_element(model, variant, muscle_class, gravity, name), out)
+
+
+def write_document(doc: ET.Element, out: str | Path) -> Path:
+    """An OpenSim document, indented as OpenSim writes it, to `out` (through a temporary name)."""
     ET.indent(doc, space="\t")
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text('<?xml version="1.0" encoding="UTF-8" ?>\n' + ET.tostring(doc, encoding="unicode") + "\n",
-                   encoding="utf-8")
-    return out
+    text = '<?xml version="1.0" encoding="UTF-8" ?>\n' + ET.tostring(doc, encoding="unicode") + "\n"
+    return write_text_atomic(out, text)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -25,7 +25,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from exomuscle.exo.definition import BODY_CUT, PRISMATIC, ROOT, Device
-from exomuscle.export.osim import DEFAULT_MUSCLE_CLASS, GRAVITY, body_path, completed_axes, model_element
+from exomuscle.export.osim import (DEFAULT_MUSCLE_CLASS, GRAVITY, body_path, completed_axes, model_element,
+                                   write_document)
 from exomuscle.export.xmltext import number, sub, vec
 from exomuscle.model.definition import Model
 
@@ -134,10 +135,4 @@ def model_with_device(model: Model, device: Device, variant: str = "corrected",
 
 
 def write_osim_with_device(model: Model, device: Device, out: str | Path, **kw) -> Path:
-    doc = model_with_device(model, device, **kw)
-    ET.indent(doc, space="\t")
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text('<?xml version="1.0" encoding="UTF-8" ?>\n' + ET.tostring(doc, encoding="unicode") + "\n",
-                   encoding="utf-8")
-    return out
+    return write_document(model_with_device(model, device, **kw), out)
