@@ -1,6 +1,6 @@
 """A real IPOPT solve stopped by max_iter is kept with its status, as rule ocp_solve_batch writes it: its files,
-stats.json and its row of responses.csv, flagged success false (the RSM fit then refuses the design and names the
-point, tests/rsm/test_rsm_stage.py::test_a_failed_solve_stops_the_search_and_is_named)."""
+stats.json and its row of responses.csv, flagged success false (the RSM fit then leaves it out and names it,
+tests/rsm/test_rsm_stage.py::test_a_failed_solve_is_kept_flagged_and_left_out_of_the_fit)."""
 from __future__ import annotations
 
 import json

@@ -5,6 +5,7 @@ file and the key; and the files the stage writes (generated here with its own fu
 known quadratics as in tests/rsm/test_rsm_stage.py) read back and rewrite byte for byte.
 """
 import json
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -30,7 +31,8 @@ DECISION = Decision(variant="aom", iteration=0, kind="fcd", space=SPACE, n_runs=
                     lowest_pQ_Q=1e-6)
 FAILED = Decision(variant="amm-cr", iteration=2, kind="fcd", space={**SPACE, "p_Mu": (1e-9, 1e-7)}, n_runs=20,
                   n_solved=15, solve_wall_s=30.0, final=True, converged=False, next_space=None,
-                  reason="solves failed: point 3 (Maximum_Iterations_Exceeded)")
+                  reason="solves failed: point 3 (Maximum_Iterations_Exceeded); without them 5 runs are left",
+                  excluded={"3": "Maximum_Iterations_Exceeded"})
 FINAL = Final(variant="amm-cr", iterations=2, converged=True, reason="no factor changes: the search has converged",
               final_space=SPACE, optimum=OPTIMUM, lowest_pQ_Q=1e-6, n_solves=31, solve_wall_s=60.0,
               p_Mu_upper_bound=1e-7, n_solves_bound_search=5,
@@ -42,6 +44,7 @@ EXAMPLES = {
     "space_no_origin": Space(variant="aom", kind="fcd", n_center=5, coding="linear", space=SPACE),
     "decision": DECISION,
     "failed_decision": FAILED,
+    "decision_with_an_excluded_point": replace(DECISION, excluded={"4": "Restoration_Failed"}),
     "pmu_bound": PmuBound(p_T=59.41, p_Q=3.2e-5, threshold_pQ_Q=4.7e-4, p_Mu_upper=1e-8, initial_space=(1e-10, 1e-8),
                           n_solves=5),
     "final": FINAL,
@@ -65,7 +68,7 @@ def test_key_order_and_optional_keys():
                                         "optimum", "fit", "lowest_pQ_Q"]
     # a failed iteration has no fit: those keys are left out, not null
     assert list(FAILED.to_json()) == ["variant", "iteration", "kind", "space", "n_runs", "n_solved", "solve_wall_s",
-                                      "final", "converged", "next_space", "reason"]
+                                      "final", "converged", "next_space", "reason", "excluded"]
     assert list(FINAL.to_json())[-4:] == ["p_Mu_upper_bound", "n_solves_bound_search", "verification", "rsd_pct"]
     assert list(EXAMPLES["space"].to_json())[-2:] == ["from", "iteration"]
     assert "from" not in EXAMPLES["space_no_origin"].to_json()
@@ -205,7 +208,7 @@ def test_the_stages_files_read_back_and_rewrite_byte_for_byte(tmp_path):
 
 def test_a_failed_iterations_decision_reads_back_without_a_fit(tmp_path):
     solved_iteration(tmp_path, {"rmse_traj_mm": lambda x: 1 + x[:, 0] ** 2, "iter": lambda x: 10 + x[:, 1] ** 2},
-                     fail=(3,))
+                     fail=(1, 2, 3, 4))  # the four corners: x1·x2 undetermined, the search stops
     decision = rewrites_identically(Decision, tmp_path / "decision.json", tmp_path)
     assert decision.final and not decision.converged and not decision.fitted
     assert decision.optimum is None and decision.reasons is None and "point 3" in decision.reason

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from exomuscle.rsm import doe, stage, thesis
+from exomuscle.rsm import surface
 from exomuscle.rsm.contracts import Final, Optimum, PmuBound
 
 # low 0: the desirability rises up to the responses' true minimum (with the observed minimum as low, every
@@ -107,12 +108,54 @@ def test_the_last_iteration_stops_unconverged(tmp_path):
     assert d["final"] and not d["converged"] and "max_iterations" in d["reason"]
 
 
-def test_a_failed_solve_stops_the_search_and_is_named(tmp_path):
+QUADRATIC = {"rmse_traj_mm": lambda x: 1 + (x[:, 0] - 0.2) ** 2 + 0.5 * x[:, 1] ** 2,
+             "iter": lambda x: 10 + 2 * (x[:, 1] + 0.3) ** 2 + x[:, 0]}
+
+
+def test_a_failed_solve_is_kept_flagged_and_left_out_of_the_fit(tmp_path):
+    """One corner's solve hits max_iter, another's restoration fails: both rows stay in design_responses.csv with
+    their status and reason, the fit and optimum are those of the 11 runs left, and the decision names them."""
     _, paths = designed(tmp_path)
-    d = fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 1 + x[:, 0] ** 2, "iter": lambda x: 10 + x[:, 1] ** 2},
-            fail=(3,))
+    table = solved(paths["ocp"], QUADRATIC)
+    table.loc[table["point_id"] == 2, ["status", "success"]] = ["Maximum_Iterations_Exceeded", False]
+    table.loc[table["point_id"] == 4, ["status", "success", "rmse_traj_mm"]] = ["Restoration_Failed", False, 1e3]
+    table.to_csv(tmp_path / "responses.csv", index=False)
+    d = stage.fit_iteration(paths["full"], str(tmp_path / "responses.csv"), paths["space"], "aom", 0, CFG,
+                            str(tmp_path / "fit"), str(tmp_path / "decision.json"))
+    assert d["excluded"] == {"2": "Maximum_Iterations_Exceeded", "4": "Restoration_Failed"}
+    assert "excluded from the fit: point 2 (Maximum_Iterations_Exceeded), point 4 (Restoration_Failed)" in d["reason"]
+    kept = pd.read_csv(tmp_path / "fit" / "design_responses.csv")
+    assert len(kept) == 13 and kept["excluded"].sum() == 2
+    assert set(kept.loc[kept["excluded"], "point_id"]) == {2, 4}
+    assert kept.loc[kept["point_id"] == 4, "exclusion_reason"].item() == "its solve did not converge (Restoration_Failed)"
+    # the fit is the one of the runs left: the true quadratic exactly, whatever the failed iterate said
+    clean = kept[~kept["excluded"]]
+    refit = surface.fit_quadratic(clean, ["x_pT", "x_pQ"], "rmse_traj_mm")
+    assert d["fit"]["rmse_traj_mm"]["r2"] == pytest.approx(refit.r2) == pytest.approx(1.0)
+    at = np.array([[d["optimum"]["coded"]["x_pT"], d["optimum"]["coded"]["x_pQ"]]])
+    for r, truth in QUADRATIC.items():
+        assert d["optimum"]["predicted"][r] == pytest.approx(truth(at)[0], rel=1e-9)
+
+
+def test_a_failed_centre_point_takes_its_replicates_out_of_the_fit(tmp_path):
+    _, paths = designed(tmp_path)
+    centre = pd.read_csv(paths["full"]).query("type == 'center'")["point_id"].iloc[0]
+    d = fit(tmp_path, paths, QUADRATIC, fail=(int(centre),))
+    kept = pd.read_csv(tmp_path / "fit" / "design_responses.csv")
+    assert kept["excluded"].sum() == 5 and d["optimum"] is not None and d["excluded"] == {
+        str(centre): "Maximum_Iterations_Exceeded"}
+    assert kept["exclusion_reason"].str.startswith(f"replicate of point {centre}").sum() == 4
+
+
+def test_failures_that_leave_the_quadratic_undetermined_stop_the_search(tmp_path):
+    """Without the four corners the interaction x1·x2 is not estimable: the search stops, naming them."""
+    _, paths = designed(tmp_path)
+    corners = pd.read_csv(paths["full"]).query("type == 'cube'")["point_id"].astype(int).tolist()
+    d = fit(tmp_path, paths, QUADRATIC, fail=tuple(corners))
     assert d["final"] and not d["converged"] and d.get("optimum") is None
-    assert "point 3 (Maximum_Iterations_Exceeded)" in d["reason"]
+    assert "point %d (Maximum_Iterations_Exceeded)" % corners[0] in d["reason"]
+    assert "determine only 5 of the quadratic's 6 terms" in d["reason"]
+    assert set(d["excluded"]) == {str(c) for c in corners}
     with pytest.raises(ValueError, match="without an optimum"):
         stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "v.csv"))
 
@@ -243,20 +286,31 @@ def test_a_failed_verification_is_recorded_not_compared(tmp_path):
     assert final["rsd_pct"] == {} and pd.read_csv(tmp_path / "ver.csv").empty
 
 
-def test_box_behnken_with_a_failed_solve_is_reported_not_fitted(tmp_path):
+def test_box_behnken_with_a_failed_solve_is_fitted_without_it(tmp_path):
+    """One failed solve of 13: named in the note, left out, and the other twelve still fit the quadratic; a failed
+    centre point as well as the edge points of one factor leave it undetermined: named, not fitted."""
     space = {"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4), "p_Mu": (1e-9, 1e-7)}
     paths = {k: str(tmp_path / f"{k}.{ext}") for k, ext in (("full", "csv"), ("ocp", "csv"), ("space", "json"))}
-    stage.write_design(space, "bbd", 5, "amm-cr", paths["full"], paths["ocp"], paths["space"], {})
-    table = solved(paths["ocp"], {r: (lambda x: 1 + x[:, 0] ** 2) for r in stage.MUSCLE_RESPONSES}, fail=(4,))
-    table.to_csv(tmp_path / "responses.csv", index=False)
+    full = stage.write_design(space, "bbd", 5, "amm-cr", paths["full"], paths["ocp"], paths["space"], {})
     optimum = Optimum(coded={"x_pT": 0.0, "x_pQ": 0.0, "x_pMu": 0.0}, actual={"p_T": 5e3, "p_Q": 5e-5, "p_Mu": 5e-8},
                       desirability=0.9, predicted={"iter": 20.0}, at_bound={"x_pT": None, "x_pQ": None, "x_pMu": None},
                       space_min_desirability=0.1)
     Final(variant="amm-cr", iterations=1, converged=True, reason="converged", final_space=space, optimum=optimum,
           lowest_pQ_Q=1e-3, n_solves=15, solve_wall_s=10.0).write(tmp_path / "final.json")
-    df = stage.compare_designs(paths["full"], str(tmp_path / "responses.csv"), str(tmp_path / "final.json"), "amm-cr",
-                               CFG, str(tmp_path / "fit"), str(tmp_path / "comparison.csv"))
-    bbd = df.set_index("design").loc["bbd"]
-    assert "point 4 (Maximum_Iterations_Exceeded)" in bbd["note"] and pd.isna(bbd["desirability"])
-    assert df.set_index("design").loc["fcd", "desirability"] == 0.9
-    assert not (tmp_path / "fit" / "coefficients.csv").exists()
+    responses = {r: (lambda x: 1 + x[:, 0] ** 2 + 0.5 * x[:, 1] - x[:, 2] ** 2) for r in stage.MUSCLE_RESPONSES}
+
+    def compare(fail, name):
+        solved(paths["ocp"], responses, fail=fail).to_csv(tmp_path / "responses.csv", index=False)
+        return stage.compare_designs(paths["full"], str(tmp_path / "responses.csv"), str(tmp_path / "final.json"),
+                                     "amm-cr", CFG, str(tmp_path / name), str(tmp_path / f"{name}.csv")
+                                     ).set_index("design")
+
+    df = compare((4,), "one")
+    assert "point 4 (Maximum_Iterations_Exceeded)" in df.loc["bbd", "note"]
+    assert "excluded from the fit" in df.loc["bbd", "note"] and df.loc["bbd", "desirability"] > 0
+    assert df.loc["fcd", "desirability"] == 0.9
+    # every point with x_pMu = +1 gone (and the centre): x_pMu's square and its linear term coincide
+    upper = full.loc[full["x_pMu"] == 1, "point_id"].astype(int).tolist()
+    df = compare(tuple(upper), "many")
+    assert "not fitted" in df.loc["bbd", "note"] and pd.isna(df.loc["bbd", "desirability"])
+    assert not (tmp_path / "many" / "coefficients.csv").exists()

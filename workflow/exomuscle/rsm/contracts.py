@@ -278,7 +278,8 @@ class Decision(_Contract):
     weight (`reasons`), the responses left out of the desirability, the optimum, the R² per response and the
     lowest p_Q·Q of the design (the p_Mu bound search's threshold); an iteration whose solves failed has none
     of these (`optimum` None, `final` true, `converged` false). The ratio parametrisation's fitted iterations also
-    say on which scale each fitted response was modelled (`scales`: linear or log10)."""
+    say on which scale each fitted response was modelled (`scales`: linear or log10). `excluded` names the points
+    whose solve failed (point id -> IPOPT status): left out of the fit, or the reason the search stopped."""
     variant: str
     iteration: int
     kind: str
@@ -296,6 +297,7 @@ class Decision(_Contract):
     fit: dict[str, dict[str, float]] | None = None
     lowest_pQ_Q: float | None = None
     scales: dict[str, str] | None = None
+    excluded: dict[str, str] | None = None
 
     def __post_init__(self):
         present = [k for k in _FITTED[:-1] if getattr(self, k) is not None]
@@ -318,6 +320,8 @@ class Decision(_Contract):
             out.update(optimum=self.optimum.to_json(), fit=self.fit, lowest_pQ_Q=self.lowest_pQ_Q)
         if self.scales is not None:
             out["scales"] = self.scales
+        if self.excluded is not None:
+            out["excluded"] = self.excluded
         return out
 
     @classmethod
@@ -336,7 +340,8 @@ class Decision(_Contract):
                    solve_wall_s=_get(d, at, "solve_wall_s", _number), final=_get(d, at, "final", _bool),
                    converged=_get(d, at, "converged", _bool),
                    next_space=_get(d, at, "next_space", _space, nullable=True),
-                   reason=_get(d, at, "reason", _str), scales=_optional(d, at, "scales", _mapping(_str)), **fitted)
+                   reason=_get(d, at, "reason", _str), scales=_optional(d, at, "scales", _mapping(_str)),
+                   excluded=_optional(d, at, "excluded", _mapping(_str)), **fitted)
 
 
 # --- pmu_bound.json ------------------------------------------------------------------------------------------

@@ -22,6 +22,7 @@ import logging
 import math
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from exomuscle.core.io import write_table_csv
@@ -169,15 +170,36 @@ def _limit_breaches(space: dict, new_space: dict, limits: dict[str, list[float]]
     return out
 
 
-def solved_design(design_csv: str, responses_csv: str, out: Path) -> tuple[pd.DataFrame, str | None]:
-    """The design with its responses (written to out/design_responses.csv) and, if any of its solves failed,
-    why: those points cannot enter a regression."""
+def solved_design(design_csv: str, responses_csv: str, out: Path) -> tuple[pd.DataFrame, dict[int, str]]:
+    """The design with its responses (written to out/design_responses.csv) and the points whose solve failed
+    (point_id -> IPOPT status). A failed solve's run is kept, flagged `excluded` with its reason, and left out of
+    the regression: a non-converged iterate is no response. A replicate of a failed point goes with it."""
     out.mkdir(parents=True, exist_ok=True)
     table = with_responses(pd.read_csv(design_csv), pd.read_csv(responses_csv))
+    source = table["replicate_of"].fillna(table["point_id"]).astype(int)
+    failed_runs = ~table["success"].astype(bool)
+    table["excluded"] = failed_runs
+    table["exclusion_reason"] = [
+        "" if not bad else (f"its solve did not converge ({status})" if pid == src else
+                            f"replicate of point {src}, whose solve did not converge ({status})")
+        for bad, pid, src, status in zip(failed_runs, table["point_id"], source, table["status"])]
     write_table_csv(out / "design_responses.csv", table)
-    failed = table[~table["success"].astype(bool) & table["replicate_of"].isna()]
-    why = "solves failed: " + ", ".join(f"point {p} ({s})" for p, s in zip(failed["point_id"], failed["status"]))
-    return table, why if len(failed) else None
+    failed = table[failed_runs & table["replicate_of"].isna()]
+    return table, dict(zip(failed["point_id"].astype(int), failed["status"].astype(str)))
+
+
+def unfittable(table: pd.DataFrame, factors: list[str]) -> str | None:
+    """Why the quadratic of Eq. 4.12 cannot be fitted to these runs (None if it can): it needs more runs than
+    terms and a model matrix of full rank, so that every term stays estimable without the excluded points."""
+    terms = rsm.quadratic_terms(len(factors))
+    coded = table[factors].to_numpy(dtype=float)
+    matrix = np.column_stack([np.prod(coded[:, list(t)], axis=1) if t else np.ones(len(coded)) for t in terms])
+    if len(coded) <= len(terms):
+        return f"{len(coded)} runs are left, and the quadratic has {len(terms)} terms"
+    rank = np.linalg.matrix_rank(matrix)
+    if rank < len(terms):
+        return f"the runs left determine only {rank} of the quadratic's {len(terms)} terms"
+    return None
 
 
 def fit_design(table: pd.DataFrame, space: dict, variant: str, rsm_cfg: dict, out: Path,
@@ -228,8 +250,9 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     """Fit, optimise the desirability, apply the update rule; decision.json says what happens next. Returns the
     decision as written (its JSON mapping).
 
-    A failed solve stops the search (its point cannot enter a regression): the decision records the failed
-    points and their status, `final` is true and `converged` false."""
+    A failed solve (max_iter, a restoration failure, ...) is excluded from the fit and named in the decision
+    (`excluded`: point -> status) and in design_responses.csv. Only when the runs left cannot determine the
+    quadratic does the search stop: no optimum, `final` true and `converged` false."""
     out = Path(fit_dir)
     space_info = Space.read(space_json)
     space = dict(space_info.space)
@@ -237,10 +260,19 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     solved = dict(variant=variant, iteration=iteration, kind=space_info.kind, space=space, n_runs=len(table),
                   n_solved=int(table["replicate_of"].isna().sum()),
                   solve_wall_s=float(table.loc[table["replicate_of"].isna(), "wall_s"].sum()))
-    if failed:
-        log.error("%s iteration %d: %s", variant, iteration, failed)
+    named = ", ".join(f"point {p} ({s})" for p, s in failed.items())
+    kept = table[~table["excluded"]]
+    cannot = unfittable(kept, [doe.coded_name(f) for f in space]) if failed else None
+    if cannot:
+        why = f"solves failed: {named}; without them {cannot}: the search stops"
+        log.error("%s iteration %d: %s", variant, iteration, why)
         return _write_decision(decision_json, Decision(**solved, final=True, converged=False, next_space=None,
-                                                       reason=failed))
+                                                       reason=why, excluded={str(p): s for p, s in failed.items()}))
+    if failed:
+        log.warning("%s iteration %d: solves failed: %s; excluded from the fit (design_responses.csv says why)",
+                    variant, iteration, named)
+    excluded_note = f"; excluded from the fit: {named}" if failed else ""
+    table = kept
     by_ratio = space_info.parametrisation == ratio.NAME
     scales = rsm_cfg["ratio"]["scales"] if by_ratio else None
     targets = rsm_cfg["ratio"]["targets"] if by_ratio else None
@@ -279,9 +311,10 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     decision = Decision(
         **solved, final=converged or last or bool(breaches), converged=converged,
         next_space=None if converged or breaches else new_space, reasons=reasons, skipped_responses=skipped,
-        reason=why + met,
+        reason=why + met + excluded_note,
         optimum=Optimum.of(optimum, weights), fit={r: {"r2": f.r2, "r2_adj": f.r2_adj} for r, f in fits.items()},
-        lowest_pQ_Q=float((table["p_Q"] * table["Q"]).min()), scales=chosen)
+        lowest_pQ_Q=float((table["p_Q"] * table["Q"]).min()), scales=chosen,
+        excluded={str(p): s for p, s in failed.items()} or None)
     log.info("%s iteration %d: D = %.3f at %s; %s", variant, iteration, optimum.desirability, optimum.actual,
              decision.reason)
     return _write_decision(decision_json, decision)
@@ -312,7 +345,7 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
     rows = []
     for d in decisions:
         row = {"iteration": d.iteration, "kind": d.kind, "n_runs": d.n_runs, "n_solved": d.n_solved,
-               "solve_wall_s": d.solve_wall_s, "decision": d.reason}
+               "n_failed": len(d.excluded or {}), "solve_wall_s": d.solve_wall_s, "decision": d.reason}
         for f, (lo, hi) in d.space.items():
             row[f"{f}_low"], row[f"{f}_high"] = lo, hi
         if d.optimum:
@@ -431,16 +464,20 @@ def compare_designs(bbd_design_csv: str, bbd_responses_csv: str, final_json: str
     final = Final.read(final_json)
     space = dict(final.final_space)
     table, failed = solved_design(bbd_design_csv, bbd_responses_csv, out)
+    named = ", ".join(f"point {p} ({s})" for p, s in failed.items())
+    kept = table[~table["excluded"]]
+    cannot = unfittable(kept, [doe.coded_name(f) for f in space]) if failed else None
     fcd = final.optimum
     rows = [{"design": "fcd", "runs": doe.face_centred_ccd(len(space), rsm_cfg["n_center"]).shape[0],
              "solves": solved_points("fcd", len(space)), "note": "" if fcd else final.reason,
              **(_optimum_columns(fcd.desirability, fcd.actual, fcd.coded, fcd.predicted) if fcd else {})},
             {"design": "bbd", "runs": len(table), "solves": int(table["replicate_of"].isna().sum()),
-             "note": failed or ""}]
+             "note": (f"solves failed: {named}; " + (f"without them {cannot}: not fitted" if cannot else
+                                                      "excluded from the fit")) if failed else ""}]
     if failed:
-        log.error("%s Box-Behnken: %s", variant, failed)
-    else:
-        fits, specs, _, _ = fit_design(table, space, variant, rsm_cfg, out)
+        log.error("%s Box-Behnken: %s", variant, rows[1]["note"])
+    if not cannot:
+        fits, specs, _, _ = fit_design(kept, space, variant, rsm_cfg, out)
         o = rsm.optimize_desirability(fits, specs, space, coding=rsm_cfg["coding"])
         rows[1].update(_optimum_columns(o.desirability, o.actual, o.coded,
                                         {r: v["predicted"] for r, v in o.responses.items()}))
