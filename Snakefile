@@ -24,6 +24,11 @@ include: "workflow/rules/exo_validation.smk"
 include: "workflow/rules/report.smk"
 
 
+# The HTML report's landing page: the reproduction summary once rule reproduction_summary has written it (make
+# reproduce does before it builds the report), else a page that says how to get it.
+report: f"{REPORT_DIR}/landing.rst" if Path(f"{REPORT_DIR}/landing.rst").exists() else "workflow/report/landing.rst"
+
+
 rule all:
     input:
         kinematics_outputs(),
@@ -40,6 +45,7 @@ rule all:
         sizing_outputs() if exo_in_all() else [],
         report_figures(),
         published_outputs(),
+        f"{REPORT_DIR}/summary.md",
     default_target: True
 
 

@@ -62,7 +62,8 @@ rule exo_figure:
         unpack(exo_task_inputs),
         device=f"{EXO_DIR}/device.json",
     output:
-        figure=f"{EXO_DIR}/device_on_arm.png",
+        figure=report(f"{EXO_DIR}/device_on_arm.png", caption="../report/exo_device_on_arm.rst",
+                      category="Exoskeleton"),
     params:
         tasks=EXO["tasks"],
         figure=EXO["figure"],
