@@ -346,3 +346,60 @@ def test_every_rule_that_builds_an_ocp_takes_the_same_build_params(rsm_run):
                    if f"rule {rule}:" in _snakemake(rsm_run, target, "-n", "--allowed-rules", rule, "--configfile",
                                                     "tiny.yaml", "rsm_tiny.yaml", str(extra))}
         assert planned == rerun, override
+
+
+# --- the reproduction summary and the HTML report, opened in a real browser -------------------------------------
+REPORT_TINY = {"ga": {"enabled": False}, "forces": {"enabled": False}}  # the summary of the stages run above
+
+
+def _chromium() -> str | None:
+    import shutil
+
+    return next((p for p in map(shutil.which, ("chromium", "chromium-browser", "google-chrome")) if p), None)
+
+
+@pytest.fixture(scope="module")
+def report_run(rsm_run) -> Path:
+    """The summary and Snakemake's report of the tiny study's calibration (make reproduce's last two steps)."""
+    (rsm_run / "report_tiny.yaml").write_text(yaml.safe_dump(REPORT_TINY))
+    configs = ("--configfile", "tiny.yaml", "rsm_tiny.yaml", "report_tiny.yaml")
+    _snakemake(rsm_run, "results/report/tiny/summary.md", *configs)
+    _snakemake(rsm_run, *configs, "--report", "results/report/tiny/report.html")
+    return rsm_run
+
+
+def test_the_summary_puts_each_stage_beside_the_study(report_run):
+    summary = pd.read_csv(report_run / "results" / "report" / "tiny" / "summary.csv")
+    assert {"Table 3.2", "Table 3.3", "Table 4.4", "Table 4.12", "Table 4.13", "Table 4.11"} <= set(summary["item"])
+    off = summary[summary["agrees"] == False]  # noqa: E712
+    assert len(off) and off["reason"].str.len().gt(0).all()
+    ours = pd.read_csv(report_run / "results" / "ocp" / "tiny" / "study_weights_vs_thesis.csv").set_index("variant")
+    row = summary[(summary["item"] == "Table 4.4") & (summary["quantity"] == "iter") & (summary["case"] == "aom")]
+    assert row["ours"].item() == ours.loc["aom", "iter"] and row["study"].item() == ours.loc["aom", "thesis_iter"]
+    md = (report_run / "results" / "report" / "tiny" / "summary.md").read_text()
+    for link in re.findall(r"!\[[^]]*\]\(([^)]+)\)", md):
+        assert (report_run / "results" / "report" / "tiny" / link).resolve().is_file(), link
+
+
+def test_the_report_opens_on_the_summary_in_a_browser(report_run, tmp_path):
+    """Chromium (Debian's package; CI installs it) loads report.html, runs its scripts, and shows the summary
+    table on the first page; every figure the summary links is a file of the run and is in the report."""
+    browser = _chromium()
+    if browser is None:
+        pytest.skip("no Chromium: apt-get install chromium (CI's .ci/run does) to open the report in a browser")
+    report = report_run / "results" / "report" / "tiny" / "report.html"
+    proc = subprocess.run([browser, "--headless", "--no-sandbox", "--disable-gpu", f"--user-data-dir={tmp_path}",
+                           "--virtual-time-budget=20000", "--dump-dom", report.as_uri()],
+                          capture_output=True, text=True, timeout=300)
+    dom = proc.stdout
+    assert proc.returncode == 0 and dom, proc.stderr[-2000:]
+    # rendered by the report's scripts, not the JSON it embeds (there the quotes are escaped)
+    assert '<h1 class="title">Reproduction summary: study tiny' in dom
+    assert re.search(r'<table border="1" class="summary-table[^"]*">\s*<caption>The study\'s tables beside ours',
+                     dom)
+    assert "Table 4.13" in dom and "optimal weights of the calibration" in dom
+    linked = set(re.findall(r"href=\"javascript:app\.showResultInfo\('([^']+)'\)", dom))
+    assert linked, "the summary links no figure"
+    html = report.read_text()
+    for path in linked:
+        assert (report_run / path).is_file() and path in html, path
