@@ -104,9 +104,8 @@ properties:
             maximum: 1000
             default: 100.0
           markerset:
-            description: Marker set placed on the model, the file name stem of resources/markersets/<markerset>.yaml.
-            type: string
-            pattern: ^[A-Za-z0-9_-]+$
+            $ref: "#/$defs/markerset"
+            description: "Marker set placed on the model: the stem of a committed resources/markersets/<stem>.yaml, or a marker-set file of your own named by a path ending in .yaml or .yml (relative to data_root, or absolute)."
             default: study_29
           noise_mm:
             description: RMS of the 3-D measurement noise vector added to every marker and frame, in millimetres.
@@ -1353,6 +1352,10 @@ $defs:
       - {type: number, minimum: 0, description: End of the window in seconds.}
     minItems: 2
     maxItems: 2
+  markerset:
+    description: "A marker set: a committed stem (letters, digits, _ and -) or a path ending in .yaml or .yml (relative to data_root, or absolute), validated by exomuscle.recordings.markerset.load_markerset."
+    type: string
+    pattern: ^([A-Za-z0-9_-]+|.+[.]ya?ml)$
   units:
     description: Length unit of the marker coordinates in the file, overriding the unit the file declares.
     type: string
@@ -1396,9 +1399,8 @@ $defs:
         minimum: 0
         maximum: 120
       markerset:
-        description: Marker set of the subject's recordings, the file name stem of resources/markersets/<markerset>.yaml.
-        type: string
-        pattern: ^[A-Za-z0-9_-]+$
+        $ref: "#/$defs/markerset"
+        description: "Marker set of the subject's recordings: the stem of a committed resources/markersets/<stem>.yaml, or a marker-set file of your own (beside your recordings) named by a path ending in .yaml or .yml, relative to data_root or absolute; checked at start-up like the committed ones."
       static:
         $ref: "#/$defs/trial"
         description: Static trial that defines the anatomical frames and scales the model.

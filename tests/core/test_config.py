@@ -43,7 +43,7 @@ def minimal_files_study(config: dict) -> dict:
     config["tasks"] = ["efe"]
     config["recordings"]["source"] = "files"
     config["recordings"]["files"] = {
-        "subjects": {"SLT_RD": {"sex": "male", "mass_kg": 75.0, "height_m": 1.80, "markerset": "wu",
+        "subjects": {"SLT_RD": {"sex": "male", "mass_kg": 75.0, "height_m": 1.80, "markerset": "wu_bioptim",
                                 "static": {"file": "motion/bioptim_exo_wu_adl/martin_statique.c3d"}}},
         "tasks": {"efe": {"subject": "SLT_RD", "file": "motion/bioptim_exo_wu_adl/martin_dynamique.c3d",
                           "window_s": [1.0, 6.5]}},
@@ -320,7 +320,7 @@ def test_files_study_mistakes(config, schema):
     files = study["recordings"]["files"]
     files["subjects"]["SLT_RD"]["sex"] = "m"
     del files["subjects"]["SLT_RD"]["static"]
-    files["subjects"]["bad id"] = {"sex": "male", "mass_kg": 70, "height_m": 1.7, "markerset": "wu",
+    files["subjects"]["bad id"] = {"sex": "male", "mass_kg": 70, "height_m": 1.7, "markerset": "wu_bioptim",
                                    "static": {"file": "s.c3d"}}
     files["tasks"]["efe"]["window_s"] = [6.5, 1.0]
     files["tasks"]["efe"]["published"] = {"file": "q.txt", "format": "opensim"}

@@ -7,6 +7,8 @@ from exomuscle.core import layout as study
 from exomuscle.core.designs import DesignRegistry
 from exomuscle.core import vocabulary as vocab
 from exomuscle.emg.stage import load_label
+from exomuscle.recordings.markerset import is_markerset_path
+from exomuscle.recordings.markerset import markerset_file as _markerset_file
 from exomuscle.rsm.contracts import Decision
 
 STUDY = config["study"]
@@ -53,7 +55,8 @@ def task_subject(task):
 def subject_params(subject):
     """Only what calibration reads of the subject (so unrelated edits rerun nothing)."""
     s = subjects()[subject]
-    return {k: s[k] for k in ("id", "sex", "mass_kg", "height_m", "age_y", "markerset") if k in s}
+    out = {k: s[k] for k in ("id", "sex", "mass_kg", "height_m", "age_y", "markerset") if k in s}
+    return dict(out, markerset=markerset_ref(out["markerset"]))
 
 
 def recording(trial_path, window=None, units=None):
@@ -78,7 +81,7 @@ def task_trial(task):
         return recording(f"{REC}/{task}.trc")
     t = config["recordings"]["files"]["tasks"][task]
     # The marker set travels with the trial: its virtual markers are built when the recording is read.
-    markerset = config["recordings"]["files"]["subjects"][t["subject"]]["markerset"]
+    markerset = markerset_ref(config["recordings"]["files"]["subjects"][t["subject"]]["markerset"])
     return dict(recording(DATA_ROOT / t["file"], t.get("window_s"), t.get("units")), markerset=markerset)
 
 
@@ -98,8 +101,20 @@ def calibration_inputs(wildcards):
     return trials + MODEL_RESOURCES + [markerset_file(subjects()[wildcards.subject]["markerset"])]
 
 
-def markerset_file(name):
-    return f"resources/markersets/{name}.yaml"
+def markerset_file(ref):
+    """The file a marker-set reference of the config names, declared as an input of the rules that read it
+    (calibrate_subject, synthetic_recording), so editing it reruns them; inverse kinematics reads it too, and reruns
+    through the calibrated model.json. A committed stem is resources/markersets/<stem>.yaml; a path (ending in .yaml
+    or .yml) is relative to data_root, or absolute, and may be outside the project: it is only read."""
+    if not is_markerset_path(ref):
+        return f"resources/markersets/{ref}.yaml"
+    return str(_markerset_file(ref, DATA_ROOT))
+
+
+def markerset_ref(ref):
+    """The marker set as a job is given it (params): a committed stem as it is, a path resolved against data_root
+    (the job loads it with exomuscle.recordings.markerset.load_markerset; output paths never depend on it)."""
+    return markerset_file(ref) if is_markerset_path(ref) else ref
 
 
 def report_figures():
@@ -405,7 +420,7 @@ def emg_trial():
     """The EMG recording as a trial (path, window, units, marker set): its subject's settings."""
     r = EMG["recording"]
     s = config["recordings"]["files"]["subjects"][r["subject"]]
-    return dict(recording(DATA_ROOT / r["file"], r["window_s"], s.get("units")), markerset=s["markerset"])
+    return dict(recording(DATA_ROOT / r["file"], r["window_s"], s.get("units")), markerset=markerset_ref(s["markerset"]))
 
 
 def emg_subject_model():

@@ -15,7 +15,8 @@ if SOURCE == "synthetic":
             record=f"{REC}/{{trial}}_generation.json",
         params:
             subject=config["subject"],
-            synthetic=config["recordings"]["synthetic"],
+            synthetic=dict(config["recordings"]["synthetic"],
+                           markerset=markerset_ref(config["recordings"]["synthetic"]["markerset"])),
         wildcard_constraints:
             trial=vocab.wildcard(SYNTHETIC_TRIALS),
         log:

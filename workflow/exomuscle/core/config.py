@@ -22,7 +22,10 @@ SCHEMA_PATH = REPO_ROOT / "config" / "schema.yaml"
 
 _TYPE_WORDS = {"number": "a number", "integer": "a whole number", "string": "text", "boolean": "true or false",
                "object": "a mapping (key: value)", "array": "a list", "null": "nothing"}
-_PATTERN_WORDS = {"^[A-Za-z0-9_-]+$": "letters, digits, _ and - only, no spaces or dots"}
+_MARKERSET_PATTERN = "^([A-Za-z0-9_-]+|.+[.]ya?ml)$"  # config/schema.yaml, $defs/markerset
+_PATTERN_WORDS = {"^[A-Za-z0-9_-]+$": "letters, digits, _ and - only, no spaces or dots",
+                  _MARKERSET_PATTERN: "a committed marker set's stem (letters, digits, _ and -) or the path of a "
+                                      "marker-set file, ending in .yaml or .yml"}
 
 
 class ConfigError(ValueError):
@@ -287,6 +290,7 @@ def _cross_checks(config: Any) -> list[str]:
                 limits[0] <= r_q[0] and r_q[1] <= limits[1]):
             problems.append(f"rsm.ratio.limits.r_Q: {limits!r} must hold the initial space rsm.ratio.r_Q {r_q!r}")
     problems += _emg_problems(config)
+    problems += _markerset_problems(config)
     rate, cutoff = _get(rec, "synthetic", "rate_hz"), _get(config, "kinematics", "filter", "cutoff_hz")
     if _get(rec, "source") == "synthetic" and _is_number(rate) and _is_number(cutoff) and cutoff >= rate / 2:
         problems.append(f"kinematics.filter.cutoff_hz: {cutoff!r} Hz must be below half the sampling rate "
@@ -324,6 +328,42 @@ def _emg_problems(config: Mapping) -> list[str]:
             problems.append(f"emg.costs: {', '.join(missing)} not calibrated (rsm.step2.costs calibrates "
                             f"{', '.join(map(str, calibrated)) or 'none'}); add the cost there or set emg.weights: "
                             f"study")
+    return problems
+
+
+def _markerset_problems(config: Mapping) -> list[str]:
+    """Every marker set the config names (the synthetic generator's, each subject's) exists and passes the checks of
+    exomuscle.recordings.markerset.load_markerset, the same for a committed stem and for a file named by path
+    (relative to data_root, or absolute); a problem names the key and the file."""
+    import re
+
+    from exomuscle.recordings.markerset import committed_markersets, is_markerset_path, load_markerset, markerset_file
+
+    rec = _get(config, "recordings") or {}
+    refs = {"recordings.synthetic.markerset": _get(rec, "synthetic", "markerset")}
+    subjects = _get(rec, "files", "subjects")
+    if isinstance(subjects, Mapping):
+        refs.update({f"recordings.files.subjects.{sid}.markerset": _get(s, "markerset") for sid, s in subjects.items()})
+    data_root = _get(config, "data_root")
+    data_root = data_root if isinstance(data_root, str) else None
+    problems = []
+    for key, ref in refs.items():
+        if not isinstance(ref, str) or not re.match(_MARKERSET_PATTERN, ref):
+            continue  # absent, or already reported by the schema
+        path = markerset_file(ref, data_root)
+        if not is_markerset_path(ref) and not path.is_file():
+            problems.append(f"{key}: {ref!r} is not a committed marker set (resources/markersets has "
+                            f"{', '.join(committed_markersets())}); name a file of your own by its path, ending in "
+                            f".yaml or .yml (relative to data_root, or absolute)")
+            continue
+        where = "" if str(path) == ref else f" ({ref} relative to data_root {data_root})"
+        if not path.is_file():
+            problems.append(f"{key}: {path}{where} does not exist")
+            continue
+        try:
+            load_markerset(path)
+        except (OSError, ValueError) as exc:
+            problems.append(f"{key}: {exc}")
     return problems
 
 

@@ -1,4 +1,5 @@
-"""Marker-set definitions (resources/markersets/*.yaml): which marker sits on which segment, where."""
+"""Marker-set definitions (committed in resources/markersets/*.yaml, or a lab's own file named by path): which
+marker sits on which segment, where."""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -12,30 +13,92 @@ from exomuscle.model.definition import BODIES
 from exomuscle.recordings.markers import MarkerData, MarkerFileError
 
 
+MARKER_FIELDS = ("segment", "position", "required", "landmark", "weight")  # segment and position are required
+TOP_LEVEL_KEYS = ("name", "markers", "virtual", "ignored")
+SUFFIXES = (".yaml", ".yml")
+
+
 def markerset_path(name: str) -> Path:
     return resource("markersets", f"{name}.yaml")
 
 
-def load_markerset(name_or_path: str | Path) -> dict:
-    """A marker set by name (a file in resources/markersets) or path, checked for segment and position."""
-    path = Path(name_or_path)
-    if path.suffix not in (".yaml", ".yml"):
-        path = markerset_path(str(name_or_path))
-    if not path.exists():
-        available = sorted(p.stem for p in resource("markersets").glob("*.yaml"))
-        raise FileNotFoundError(f"marker set {name_or_path!r} not found ({path}); available: {available}")
-    data = yaml.safe_load(path.read_text())
+def committed_markersets() -> list[str]:
+    """The stems of the marker sets committed in resources/markersets/."""
+    return sorted(p.stem for p in resource("markersets").glob("*.yaml"))
+
+
+def is_markerset_path(ref: str | Path) -> bool:
+    """A marker-set reference is a file path when it ends in .yaml or .yml; otherwise it is a committed stem."""
+    return str(ref).lower().endswith(SUFFIXES)
+
+
+def markerset_file(ref: str | Path, data_root: str | Path | None = None) -> Path:
+    """The file a marker-set reference names: a stem is resources/markersets/<stem>.yaml; a path ending in .yaml or
+    .yml is taken as it is when absolute, else relative to `data_root` (when given; the working directory if not)."""
+    if not is_markerset_path(ref):
+        return markerset_path(str(ref))
+    path = Path(ref)
+    return path if path.is_absolute() or data_root is None else Path(data_root) / path
+
+
+def load_markerset(ref: str | Path, data_root: str | Path | None = None) -> dict:
+    """A marker set by stem (a file in resources/markersets) or by path (markerset_file), checked: every marker a
+    mapping with a segment of the model and a position (three numbers, m), `required`/`landmark` true or false,
+    `weight` a number >= 0, no other field; the top level only name, markers, virtual and ignored; the virtual
+    markers declared and well formed. Committed and own files go through the same checks; every error names the
+    file."""
+    path = markerset_file(ref, data_root)
+    if not is_markerset_path(ref) and not path.exists():
+        raise FileNotFoundError(f"marker set {str(ref)!r} is not a committed one (resources/markersets has "
+                                f"{', '.join(committed_markersets())}); name a file of your own by its path, ending "
+                                f"in .yaml or .yml")
+    if not path.is_file():
+        raise FileNotFoundError(f"marker set {path} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: not valid YAML ({exc})") from exc
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: a marker set is a mapping with a 'markers' mapping")
+    unknown = sorted(set(data) - set(TOP_LEVEL_KEYS))
+    if unknown:
+        raise ValueError(f"{path}: unknown key(s) {unknown} (allowed: {', '.join(TOP_LEVEL_KEYS)})")
     markers = data.get("markers")
     if not isinstance(markers, dict) or not markers:
         raise ValueError(f"{path}: no 'markers' mapping")
     for name, m in markers.items():
-        if m.get("segment") not in BODIES:
-            raise ValueError(f"{path}: marker {name}: segment {m.get('segment')!r} is not one of {BODIES}")
-        pos = m.get("position")
-        if pos is not None and (len(pos) != 3 or not all(isinstance(x, (int, float)) for x in pos)):
-            raise ValueError(f"{path}: marker {name}: position must be three numbers in metres, got {pos!r}")
+        _check_marker(path, name, m)
     data.setdefault("name", path.stem)
+    try:
+        virtual_markers(data)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from exc
     return data
+
+
+def _check_marker(path: Path, name: str, m) -> None:
+    if not isinstance(m, dict):
+        raise ValueError(f"{path}: marker {name}: must be a mapping with {', '.join(MARKER_FIELDS)}, got {m!r}")
+    unknown = sorted(set(m) - set(MARKER_FIELDS))
+    if unknown:
+        raise ValueError(f"{path}: marker {name}: unknown field(s) {unknown} (allowed: {', '.join(MARKER_FIELDS)})")
+    for field in ("segment", "position"):
+        if field not in m:
+            raise ValueError(f"{path}: marker {name}: missing field {field!r} (required: segment, position)")
+    if m["segment"] not in BODIES:
+        raise ValueError(f"{path}: marker {name}: segment {m['segment']!r} is not one of {BODIES}")
+    pos = m["position"]
+    if not (isinstance(pos, list) and len(pos) == 3 and all(_is_number(x) for x in pos)):
+        raise ValueError(f"{path}: marker {name}: position must be three numbers in metres, got {pos!r}")
+    for flag in ("required", "landmark"):
+        if flag in m and not isinstance(m[flag], bool):
+            raise ValueError(f"{path}: marker {name}: {flag} must be true or false, got {m[flag]!r}")
+    if "weight" in m and not (_is_number(m["weight"]) and m["weight"] >= 0):
+        raise ValueError(f"{path}: marker {name}: weight must be a number >= 0, got {m['weight']!r}")
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
 def markers_on(markerset: dict, segment: str) -> list[str]:
