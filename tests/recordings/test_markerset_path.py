@@ -127,3 +127,15 @@ def test_own_marker_sets_validate_by_path_for_subjects_and_the_synthetic_generat
                                    f"(lab/missing.yaml relative to data_root {tmp_path}) does not exist"]
     synthetic["recordings"]["synthetic"]["markerset"] = "lab/our_lab_arm.yaml"
     validate(copy.deepcopy(synthetic))
+
+
+def test_the_readmes_own_recordings_config_validates_with_its_marker_set_beside_the_recordings(tmp_path):
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    section = readme[readme.index("## Your own recordings"):readme.index("## Outputs")]
+    example = yaml.safe_load(section.split("```yaml\n")[1].split("```")[0])
+    assert example["data_root"] == "/data/my_lab"
+    own_copy("wu_bioptim", tmp_path / "markersets", "our_arm.yaml")
+    config = validate(dict(example, data_root=str(tmp_path)))
+    assert config["recordings"]["files"]["subjects"]["s01"]["markerset"] == "markersets/our_arm.yaml"
+    assert problems(example) == ["recordings.files.subjects.s01.markerset: /data/my_lab/markersets/our_arm.yaml "
+                                 "(markersets/our_arm.yaml relative to data_root /data/my_lab) does not exist"]
