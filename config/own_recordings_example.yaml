@@ -2,7 +2,8 @@
 # one of the public recordings (motion/bioptim_exo_wu_adl under data_root: Martin's static trial and his elbow
 # flexion-extension). Merged over config/config.yaml by Snakemake:
 #   mkdir -p /tmp/my_lab && cp resources/markersets/wu_bioptim.yaml /tmp/my_lab/martin_markers.yaml
-#   .venv/bin/snakemake --cores 2 --configfile config/own_recordings_example.yaml results/kinematics/own_example/efe/torques.csv
+#   .venv/bin/snakemake kinematics --cores 2 --configfile config/own_recordings_example.yaml
+# (the target before --configfile, which takes every value after it as a config file)
 # For a lab's own data: data_root is the lab's folder, the recording files are relative to it, and the marker set
 # is a file beside them (`markerset: markersets/our_arm.yaml`, relative to data_root) or any absolute path.
 # Every key is documented in config/schema.yaml and config/README.md.
