@@ -139,3 +139,19 @@ def test_the_readmes_own_recordings_config_validates_with_its_marker_set_beside_
     assert config["recordings"]["files"]["subjects"]["s01"]["markerset"] == "markersets/our_arm.yaml"
     assert problems(example) == ["recordings.files.subjects.s01.markerset: /data/my_lab/markersets/our_arm.yaml "
                                  "(markersets/our_arm.yaml relative to data_root /data/my_lab) does not exist"]
+
+
+def test_the_worked_example_config_names_its_marker_set_by_absolute_path_and_validates(tmp_path):
+    repo = Path(__file__).resolve().parents[2]
+    example = yaml.safe_load((repo / "config" / "own_recordings_example.yaml").read_text())
+    subject = example["recordings"]["files"]["subjects"]["martin"]
+    assert subject["markerset"] == "/tmp/my_lab/martin_markers.yaml"  # the README's `cp` puts it there
+    assert "/tmp/my_lab/martin_markers.yaml" in (repo / "README.md").read_text()
+    own = own_copy("wu_bioptim", tmp_path, "martin_markers.yaml")  # the same copy, without writing to /tmp/my_lab
+    subject["markerset"] = str(own)
+    config = validate(example)
+    assert config["study"] == "own_example" and config["tasks"] == ["efe"]
+    shared = repo.parent / "shared"
+    if (shared / "motion").is_dir():  # the recordings it names, under the repository's ../shared
+        files = [subject["static"]["file"], example["recordings"]["files"]["tasks"]["efe"]["file"]]
+        assert all((shared / f).is_file() for f in files), files
