@@ -1,7 +1,7 @@
 """Rule calibrate_subject: the subject's scaled model from its static (and functional) trial."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.kinematics.stage import calibrate_subject  # noqa: E402
 
 p = snakemake.params

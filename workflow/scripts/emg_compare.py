@@ -2,7 +2,7 @@
 comparison.md)."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.emg.stage import compare  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

@@ -1,7 +1,7 @@
 """Rule emg_envelopes: each group's EMG envelope at the identified kinematics' times."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.emg.stage import write_envelopes  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

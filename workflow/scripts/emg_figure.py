@@ -1,7 +1,7 @@
 """Rule emg_figure: one cost's group forces at every hand load against the EMG envelopes."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.emg.figures import cost_figure  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

@@ -1,7 +1,7 @@
 """Rule exo_figure: the customised device on the arm at a few frames of each exo task."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.exo.stage import figure, task_inputs  # noqa: E402
 
 p = snakemake.params

@@ -1,7 +1,7 @@
 """Rule exo_sizing: the trials' records -> sizing.csv (one row per trial) and sizing_tasks.csv."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.exo.sizing_stage import sizing_table  # noqa: E402
 
 p = snakemake.params

@@ -5,7 +5,7 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.exo.validation import inverse_dynamics_table  # noqa: E402
 
 i, p = snakemake.input, snakemake.params

@@ -5,7 +5,7 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.core.vocabulary import variant_of  # noqa: E402
 from exomuscle.exo.definition import Device  # noqa: E402
 from exomuscle.exo.validation import solve_validation, with_motors  # noqa: E402

@@ -1,7 +1,7 @@
 """Rule exo_validation_table: Tables 5.2-5.3 (and rRMS_FM, braces, spurious torques) beside the study's values."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.exo.validation_table import validation_table  # noqa: E402
 
 i, p = snakemake.input, snakemake.params

@@ -1,7 +1,7 @@
 """Rule export_osim: the calibrated subject model as an OpenSim .osim file."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.export.osim import write_osim  # noqa: E402
 
 p = snakemake.params

@@ -9,7 +9,7 @@ from exomuscle.ga.stage import search_weights  # noqa: E402
 
 # The pool's workers are spawned: they import this script as a module, which must not run the search again.
 if __name__ == "__main__":
-    setup(snakemake.log[0])
+    setup(snakemake.log[0], job=snakemake)
     i, p, o = snakemake.input, snakemake.params, snakemake.output
     inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}
     build_params = {k: p[k] for k in ("solver", "muscles", "lab_up_axis", "gravity")}

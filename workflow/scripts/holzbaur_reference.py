@@ -1,7 +1,7 @@
 """Rule holzbaur_reference: reference L(θ), d(θ) from OpenSim, or the committed copy when the models are absent."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 import logging  # noqa: E402
 from pathlib import Path  # noqa: E402
 

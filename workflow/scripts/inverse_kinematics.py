@@ -1,7 +1,7 @@
 """Rule inverse_kinematics: q(t) of one task and its marker residuals."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.kinematics.stage import identify_trial  # noqa: E402
 
 o = snakemake.output

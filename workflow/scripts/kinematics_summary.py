@@ -1,7 +1,7 @@
 """Rule kinematics_summary: results/kinematics/<study>/summary.csv, one row per (task, coordinate)."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.kinematics.stage import summary_rows, write_summary  # noqa: E402
 from exomuscle.recordings.stage import coordinate_names  # noqa: E402
 

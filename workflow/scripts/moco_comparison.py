@@ -1,7 +1,7 @@
 """Rule moco_comparison: MocoInverse's forces beside our solve's (results/tasks/<study>/moco_comparison.csv)."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.moco.stage import write_comparison  # noqa: E402
 
 i, p = snakemake.input, snakemake.params

@@ -1,7 +1,7 @@
 """Rule moco_inverse: OpenSim Moco's MocoInverse on a task's identified motion (exomuscle.moco.stage)."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.moco.stage import run_inverse  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

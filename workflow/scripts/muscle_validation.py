@@ -1,7 +1,7 @@
 """Rule muscle_validation: results/muscles/<study>/validation.csv and the length / moment-arm figures."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.muscles.stage import validate_muscles  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

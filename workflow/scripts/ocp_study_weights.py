@@ -1,7 +1,7 @@
 """Rule ocp_study_weights: our solves at the study's weights beside its Tables 4.4 and 4.12, Figures 4.6, 4.10."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.ocp.stage import compare_with_thesis, point_dir, solve_figures  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

@@ -1,7 +1,7 @@
 """Rule plot_kinematics_task: angles, marker residuals and torques of one task."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.core.vocabulary import TASK_TITLES  # noqa: E402
 from exomuscle.kinematics import figures  # noqa: E402
 from exomuscle.recordings.stage import coordinate_names  # noqa: E402

@@ -1,7 +1,7 @@
 """Rule plot_published_comparison: our elbow flexion against the authors', one panel per task."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.core.vocabulary import TASK_TITLES  # noqa: E402
 from exomuscle.kinematics.published_angles import plot_elbow  # noqa: E402
 

@@ -1,7 +1,7 @@
 """Rule rsm_bbd_compare: the Box-Behnken optimum beside the face-centred design's."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.stage import compare_designs  # noqa: E402
 
 i, o = snakemake.input, snakemake.output

@@ -1,7 +1,7 @@
 """Rule rsm_bbd_design: a Box-Behnken design on the final space of a step-2 search, for comparison."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.contracts import Final  # noqa: E402
 from exomuscle.rsm.stage import write_design  # noqa: E402
 

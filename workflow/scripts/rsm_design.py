@@ -2,7 +2,7 @@
 input sets."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.contracts import Decision, PmuBound  # noqa: E402
 from exomuscle.rsm.stage import design_kind, first_space, write_design  # noqa: E402
 

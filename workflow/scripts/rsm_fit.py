@@ -1,7 +1,7 @@
 """Checkpoint rsm_fit: fit, desirability optimum and the update rule of one iteration (decision.json)."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.stage import fit_iteration  # noqa: E402
 
 i, o, w = snakemake.input, snakemake.output, snakemake.wildcards

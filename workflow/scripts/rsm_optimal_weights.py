@@ -1,7 +1,7 @@
 """Rule rsm_optimal_weights: the calibrated weights (Table 4.13) and every figure beside the study's."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.stage import optimal_weights  # noqa: E402
 
 p = snakemake.params

@@ -1,7 +1,7 @@
 """Rule rsm_parametrisation_comparison: every parametrisation's optimum and verification side by side."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.core.vocabulary import ARM_ONLY  # noqa: E402
 from exomuscle.rsm.stage import compare_parametrisations  # noqa: E402
 

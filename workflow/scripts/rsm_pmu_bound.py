@@ -6,7 +6,7 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.ocp.study_models import build  # noqa: E402
 from exomuscle.rsm.contracts import Decision  # noqa: E402
 from exomuscle.rsm.stage import search_pmu_bound  # noqa: E402

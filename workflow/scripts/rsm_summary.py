@@ -2,7 +2,7 @@
 (RSD); for the study's parametrisation, its last iteration beside the study's tables."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.stage import final_beside_thesis, summarise  # noqa: E402
 
 i, o = snakemake.input, snakemake.output

@@ -3,7 +3,7 @@ from pathlib import Path
 
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.tasks.summary import write_summary  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params

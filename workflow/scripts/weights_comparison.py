@@ -1,7 +1,7 @@
 """Rule weights_comparison: results/weights/<study>/comparison.csv and the weight-selection figures."""
 from exomuscle.core.logs import setup
 
-setup(snakemake.log[0])
+setup(snakemake.log[0], job=snakemake)
 from exomuscle.weights.stage import compare_and_plot  # noqa: E402
 
 i, p, o = snakemake.input, snakemake.params, snakemake.output

@@ -1,4 +1,4 @@
-"""The `exomuscle` command line (`exomuscle solve`, `exomuscle rsm-fit`)."""
+"""The `exomuscle` command line (`exomuscle solve`, `exomuscle rsm-fit`, `exomuscle provenance`)."""
 from exomuscle.cli.main import main
 
 __all__ = ["main"]

@@ -1,4 +1,5 @@
-"""The `exomuscle` command line: one-off solves outside Snakemake (same library, same outputs)."""
+"""The `exomuscle` command line: one-off solves outside Snakemake (same library, same outputs), and how an
+artifact of the workflow was made (`exomuscle provenance`)."""
 from __future__ import annotations
 
 import argparse
@@ -8,6 +9,7 @@ from pathlib import Path
 
 import yaml
 
+from exomuscle.cli.provenance import add_provenance_parser
 from exomuscle.cli.rsm_fit import add_rsm_fit_parser
 from exomuscle.core.config import ConfigError, deep_merge, load_config
 from exomuscle.core.layout import task_inputs
@@ -57,6 +59,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--configfile", action="append", help="override file(s) merged over --config")
     s.set_defaults(run=_solve)
     add_rsm_fit_parser(sub)
+    add_provenance_parser(sub)
     return p
 
 

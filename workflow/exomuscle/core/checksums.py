@@ -5,7 +5,8 @@ they are left out before hashing: a CSV column or JSON key named like one is dro
 as written. What the hash covers is the text of the files, not their float values: the project writes floats in a
 fixed format (exomuscle.core.io), so equal numbers give equal text. Figures, the report, logs and the GA's resumable
 state (its checkpoint and store of solved points, which record when) are not artifacts of the numbers and are
-skipped.
+skipped, and so are the jobs' provenance records (`.provenance/`, exomuscle.core.provenance): they name the commit
+and package versions, which may differ between two runs whose numbers must not.
 
     python -m exomuscle.core.checksums results > results/checksums.txt
 """
@@ -21,7 +22,7 @@ import sys
 from pathlib import Path
 
 TIMING = re.compile(r"(^|_)(wall|build|elapsed)(_[a-z]+)?_s$|^t_wall_total$")
-SKIPPED_PARTS = {"state", "report"}  # results/ga/<study>/state/, results/report/<study>/
+SKIPPED_PARTS = {"state", "report", ".provenance"}  # results/ga/<study>/state/, results/report/<study>/, records
 
 
 def is_timing(name: str) -> bool:
