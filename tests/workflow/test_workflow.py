@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from exomuscle.core import provenance
+from exomuscle.core.checksums import checksums
 from exomuscle.core.io import read_mot
 from golden.baseline import check, tolerance
 from workflow_copy import SNAKEMAKE, copy_workflow, job_counts
@@ -59,6 +61,27 @@ def test_kinematics_stage_end_to_end(workflow_run):
     assert (figures / "efe_angles.png").stat().st_size > 10_000
     for log in ("calibrate_s01", "ik_efe", "id_efe"):
         assert (workflow_run / "logs" / "tiny" / "kinematics" / f"{log}.log").exists()
+
+
+def test_every_artifact_says_how_it_was_made(workflow_run):
+    """Each job left its provenance record (exomuscle.core.provenance), and `exomuscle provenance` reads it."""
+    results = workflow_run / "results"
+    artifacts = [p for p in results.rglob("*") if p.is_file() and ".provenance" not in p.parts]
+    assert len(artifacts) > 10
+    rules = {p.relative_to(workflow_run).as_posix(): provenance.find_record(p)[1]["rule"] for p in artifacts}
+    assert rules["results/kinematics/tiny/efe/q_raw.csv"] == "inverse_kinematics"
+    assert rules["results/kinematics/tiny/calibration/s01/model.json"] == "calibrate_subject"
+    record = json.loads((results / "kinematics/tiny/efe/.provenance/q_raw.csv.json").read_text())
+    config = yaml.safe_load((workflow_run / "config" / "config.yaml").read_text())
+    assert record["wildcards"] == {"task": "efe"} and record["params"]["ik"] == config["kinematics"]["ik"]
+    assert {e["path"] for e in record["inputs"]} >= {"results/kinematics/tiny/calibration/s01/model.json"}
+    assert not any(".provenance" in path for path in checksums(results))
+    command = [sys.executable, "-m", "exomuscle.cli", "provenance", "results/kinematics/tiny/efe/q_raw.csv"]
+    proc = subprocess.run(command, cwd=workflow_run, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert "made by rule inverse_kinematics, wildcards: task=efe" in proc.stdout and "STALE" not in proc.stdout
+    model = next(line for line in proc.stdout.splitlines() if "calibration/s01/model.json" in line)
+    assert "unchanged; made by rule calibrate_subject" in model
 
 
 def _golden_table(name: str, table: pd.DataFrame, keys: list[str], tol: dict, about: str) -> None:
