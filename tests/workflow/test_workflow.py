@@ -75,7 +75,7 @@ def test_every_artifact_says_how_it_was_made(workflow_run):
     config = yaml.safe_load((workflow_run / "config" / "config.yaml").read_text())
     assert record["wildcards"] == {"task": "efe"} and record["params"]["ik"] == config["kinematics"]["ik"]
     assert {e["path"] for e in record["inputs"]} >= {"results/kinematics/tiny/calibration/s01/model.json"}
-    assert not any(".provenance" in path for path in checksums(results))
+    assert not [path for path in checksums(results) if ".provenance" in Path(path).parts]
     command = [sys.executable, "-m", "exomuscle.cli", "provenance", "results/kinematics/tiny/efe/q_raw.csv"]
     proc = subprocess.run(command, cwd=workflow_run, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-2000:]
