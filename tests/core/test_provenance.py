@@ -79,6 +79,15 @@ def test_the_record_holds_checksums_params_versions_and_relative_paths(job, tmp_
     assert str(tmp_path) not in text and "/tmp" not in text and '"/' not in text
 
 
+def test_snakemakes_timestamp_in_a_directory_output_leaves_its_digest(job, tmp_path):
+    batch = tmp_path / "results/ocp/efe/batch_0"
+    before = provenance.sha256(batch)
+    (batch / ".snakemake_timestamp").write_text("")  # Snakemake adds it after the job, when the record is written
+    assert provenance.sha256(batch) == before
+    (batch / "states.csv").write_text("t,q\n0,1.5\n")
+    assert provenance.sha256(batch) != before
+
+
 def test_identical_jobs_write_identical_bytes(job):
     first = provenance.write(job)[0].read_bytes()
     assert provenance.write(job)[0].read_bytes() == first
@@ -162,6 +171,8 @@ def test_cli_finds_the_record_from_any_output_and_follows_inputs(job, tmp_path, 
         assert cli(["provenance", path]) == 0
         out = capsys.readouterr().out
         assert "made by rule solve, wildcards: task=efe, variant=amm-cr" in out
+        inside = "the folder it is in, results/ocp/efe/batch_0: unchanged since the job wrote it"
+        assert (inside in out) == ("batch_0" in path) and ("this artifact: unchanged" in out) != ("batch_0" in path)
     assert "commit: unknown" in out and '"n_intervals": 8' in out and "STALE" not in out
     table = next(line for line in out.splitlines() if "resources/table.csv" in line)
     assert "unchanged" in table and "no record (a source file)" in table
@@ -177,7 +188,10 @@ def test_cli_flags_a_changed_input(job, tmp_path, capsys):
     assert cli(["provenance", "results/ocp/efe/stats.json"]) == 0
     out = capsys.readouterr().out
     assert "changed;" in next(line for line in out.splitlines() if "resources/table.csv" in line)
-    assert "STALE: 1 input(s) changed or missing" in out
+    assert "STALE: 1 input(s) changed or missing" in out and "this artifact: unchanged" in out
+    (tmp_path / "results/ocp/efe/stats.json").write_text('{"iter": 15}\n')  # edited by hand after the job
+    assert cli(["provenance", "results/ocp/efe/stats.json"]) == 0
+    assert "this artifact: changed since the job wrote it" in capsys.readouterr().out
 
 
 def test_cli_json_prints_the_record(job, capsys):

@@ -42,9 +42,12 @@ def describe(file: Path, rec: dict, workdir: Path, asked: str | Path) -> str:
              f"  record: {_shown(file)}"]
     target = Path(os.path.abspath(asked))
     for out in rec["outputs"]:
-        if Path(os.path.abspath(workdir / out["path"])) == target:
-            state = provenance.file_status(out, workdir)
-            lines.append(f"  this artifact: {state} since the job wrote it")
+        made = Path(os.path.abspath(workdir / out["path"]))
+        if made == target:
+            lines.append(f"  this artifact: {provenance.file_status(out, workdir)} since the job wrote it")
+        elif out.get("kind") == "directory" and target.is_relative_to(made):
+            lines.append(f"  the folder it is in, {shown(out['path'])}: {provenance.file_status(out, workdir)} since "
+                         "the job wrote it")
     lines.append("  config read (params):" if rec["params"] else "  config read (params): none")
     for name, value in rec["params"].items():
         text = json.dumps(value, ensure_ascii=False)

@@ -34,6 +34,8 @@ from pathlib import Path
 from types import SimpleNamespace
 
 FOLDER = ".provenance"
+# not part of a directory's content: records, and the mtime marker Snakemake adds to a directory output after the job
+NOT_CONTENT = {FOLDER, ".snakemake_timestamp"}
 FORMAT = 1
 PACKAGES = ("snakemake", "casadi", "numpy", "pandas", "scipy", "statsmodels", "pymoo", "matplotlib", "ezc3d",
             "exomuscle", "opensim")
@@ -116,7 +118,8 @@ def record_paths(job, cwd: str | Path | None = None) -> list[Path]:
 
 
 def sha256(path: str | Path) -> str | None:
-    """A file's SHA-256; a directory's: of its files' relative paths and digests, in sorted order; None if absent."""
+    """A file's SHA-256; a directory's: of its files' relative paths and digests, in sorted order (NOT_CONTENT left
+    out); None if absent."""
     path = Path(path)
     if path.is_file():
         digest = hashlib.sha256()
@@ -126,7 +129,7 @@ def sha256(path: str | Path) -> str | None:
         return digest.hexdigest()
     if path.is_dir():
         lines = [f"{sha256(f)}  {f.relative_to(path).as_posix()}\n" for f in sorted(path.rglob("*"))
-                 if f.is_file() and FOLDER not in f.relative_to(path).parts]
+                 if f.is_file() and not NOT_CONTENT & set(f.relative_to(path).parts)]
         return hashlib.sha256("".join(lines).encode()).hexdigest()
     return None
 
