@@ -136,6 +136,7 @@ rule emg_envelopes:
 
 
 rule emg_compare:
+    localrule: True
     input:
         solves=emg_solves(),
         envelopes=f"{EMG_DIR}/envelopes.csv",

@@ -113,6 +113,7 @@ rule exo_sizing_trial:
 
 
 rule exo_sizing:
+    localrule: True
     input:
         records=lambda w: [f"{SIZING_DIR}/{t}.json" for t in sizing_run()],
     output:

@@ -61,6 +61,7 @@ rule exo_validation_solve:
 
 
 rule exo_validation_table:
+    localrule: True
     input:
         solves=lambda w: [f"{EXO_VAL_DIR}/{t}/{c}" for t in EXO["tasks"] for c in exo_validation_costs()],
         references=lambda w: [f"{TASKS_DIR}/{t}/amm-{c}" for t in EXO["tasks"] for c in exo_validation_costs()],

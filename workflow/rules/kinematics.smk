@@ -108,6 +108,7 @@ rule inverse_dynamics:
 
 
 rule kinematics_summary:
+    localrule: True
     input:
         kinematics=expand(f"{KIN}/{{task}}/kinematics.csv", task=TASKS),
         residuals=expand(f"{KIN}/{{task}}/marker_residuals.csv", task=TASKS),
@@ -136,6 +137,7 @@ if SOURCE == "files":
     PUBLISHED_TASKS = list(published_tasks())
 
     rule published_comparison:
+        localrule: True
         input:
             kinematics=expand(f"{KIN}/{{task}}/kinematics.csv", task=PUBLISHED_TASKS),
             models=[f"{KIN}/calibration/{task_subject(t)}/model.json" for t in PUBLISHED_TASKS],

@@ -41,6 +41,7 @@ rule moco_inverse:
 
 
 rule moco_comparison:
+    localrule: True
     input:
         **ocp_task_inputs(MOCO["task"]),
         answer=f"{MOCO_DIR}/answer.json",

@@ -7,6 +7,7 @@ DESIGNS.register("study_weights", lambda config, variant: 1,
 
 
 rule ocp_study_design:
+    localrule: True
     output:
         design=f"{OCP_DIR}/{{task}}/{{variant}}/study_weights/design.csv",
     params:
@@ -54,6 +55,7 @@ rule ocp_solve_batch:
 
 
 rule ocp_gather:
+    localrule: True
     input:
         batches=ocp_batches,
     output:

@@ -53,6 +53,7 @@ rule plot_kinematics_summary:
 
 # --- the reproduction summary: the report's landing page, summary.md and summary.csv (common.smk: what it reads)
 rule reproduction_summary:
+    localrule: True
     input:
         unpack(lambda w: summary_sources()),
         figures=[f["path"] for f in summary_figures()],

@@ -25,6 +25,7 @@ DESIGNS.register("rsm-ratio-verify", lambda config, variant: 1,
 
 
 rule rsm_design:
+    localrule: True
     input:
         unpack(lambda w: rsm_design_inputs(w, "weights")),
     output:
@@ -67,6 +68,7 @@ use rule rsm_design as rsm_ratio_design with:
 
 
 checkpoint rsm_fit:
+    localrule: True
     input:
         design=f"{RSM}/{{parametrisation}}/{{variant}}/it{{i}}/design.csv",
         space=f"{RSM}/{{parametrisation}}/{{variant}}/it{{i}}/space.json",
@@ -96,6 +98,7 @@ checkpoint rsm_fit:
 
 
 rule rsm_verification_design:
+    localrule: True
     input:
         decision=lambda w: rsm_decisions(w.variant, "weights")[-1],
     output:
@@ -127,6 +130,7 @@ use rule rsm_verification_design as rsm_ratio_verification_design with:
 
 
 rule rsm_summary:
+    localrule: True
     input:
         unpack(lambda w: rsm_summary_inputs(w, "weights")),
     output:
@@ -198,6 +202,7 @@ rule rsm_pmu_bound:
 
 
 rule rsm_bbd_design:
+    localrule: True
     input:
         final=f"{RSM}/weights/{{variant}}/final.json",
     output:
@@ -222,6 +227,7 @@ rule rsm_bbd_design:
 
 
 rule rsm_bbd_compare:
+    localrule: True
     input:
         design=f"{RSM}/weights/{{variant}}/bbd/design.csv",
         responses=f"{OCP_DIR}/{RSM_TASK}/{{variant}}/rsm-bbd/responses.csv",
@@ -247,6 +253,7 @@ rule rsm_bbd_compare:
 
 
 rule rsm_optimal_weights:
+    localrule: True
     input:
         finals=expand(f"{RSM}/{RSM_CALIBRATION}/{{variant}}/final.json", variant=RSM_VARIANTS),
         comparisons=rsm_bbd_outputs(),
@@ -270,6 +277,7 @@ rule rsm_optimal_weights:
 
 
 rule rsm_parametrisation_comparison:
+    localrule: True
     input:
         finals=[f"{RSM}/{p}/{v}/final.json" for p, v in RSM_SEARCHES],
         verifications=[f"{RSM}/{p}/{v}/verification.csv" for p, v in RSM_SEARCHES],

@@ -33,6 +33,7 @@ rule tasks_solve:
 
 
 rule tasks_summary:
+    localrule: True
     input:
         solves=lambda w: [f"{TASKS_DIR}/{t}/{v}" for t in TASKS for v in forces_variants()],
     output:

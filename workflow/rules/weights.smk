@@ -1,6 +1,7 @@
 # The weight-selection methods side by side (the question of the study's 4.1.2): the study's response-surface
 # calibration, the calibration over weight ratios, the NSGA-II search, and the study's printed results.
 rule weights_comparison:
+    localrule: True
     input:
         unpack(weights_comparison_inputs),
     output:

@@ -2,6 +2,8 @@
 # cluster job with the mem_mb and runtime (minutes) its rule declares under `resources:`; the design points are
 # batched by ocp.points_per_job (config), measured against job groups by benchmarks/slurm_batching.py (README,
 # "Cluster"). On your cluster change slurm_partition below and either set slurm_account or keep slurm-no-account.
+# The light rules (designs, gathers, fits, tables: `localrule: True` in workflow/rules) run on the submitting
+# machine instead: each would cost a SLURM round trip on the calibration's critical path for a second of work.
 executor: slurm
 jobs: 50
 keep-going: true
