@@ -6,14 +6,18 @@ runs step 1 of the calibration (the arm-only response surface, one iteration, it
 study through workflow/profiles/slurm on a cluster (the local one-node cluster of ../shared/tools/local-slurm
 by default) once per setting:
 - `points_per_job=N`: ocp.points_per_job = N, every batch its own SLURM job;
-- `groups, points_per_job=1`: one point per batch, the batches of a design submitted together as one group job
-  (`--groups ocp_solve_batch=solve --group-components solve=16`).
+- `groups of N, points_per_job=1`: one point per batch, N batches of a design submitted together as one group job
+  (`--groups ocp_solve_batch=solve --group-components solve=N`). A group job asks SLURM for the sum of its
+  members' cpus and mem_mb (a 9-point design in one group: 9 cpus and 27 GB), so N must fit a node: on the
+  one-node cluster (2 cpus, 21.7 GB) a larger group stays PENDING (Reason=PartitionConfig) for ever.
 The kinematics it needs are run once on this machine first and copied into every run, so the table times the
 calibration only. Wall time from submission of the first job to the end of the run (the cluster is shared with
 whatever else runs on it: repeat to see the spread).
 
     PYTHONPATH=workflow .venv/bin/python benchmarks/slurm_batching.py [--points 1 4 8] [--no-groups]
-        [--repeat 1] [--no-start] [--json PATH]
+        [--group-size 2] [--repeat 1] [--timeout 900] [--no-start] [--json PATH]
+
+A run that has not ended after --timeout seconds is stopped (its SLURM jobs cancelled) and its row says why.
 """
 from __future__ import annotations
 
@@ -34,7 +38,10 @@ from workflow_copy import SNAKEMAKE, copy_workflow  # noqa: E402
 
 TARGET = "results/rsm/tiny/weights/aom/final.json"
 KINEMATICS = "results/kinematics/tiny/efe/torques.sto"
-GROUPS = ["--groups", "ocp_solve_batch=solve", "--group-components", "solve=16"]
+
+
+def groups(size: int) -> list[str]:
+    return ["--groups", "ocp_solve_batch=solve", "--group-components", f"solve={size}"]
 
 
 def tiny_config(points_per_job: int) -> str:
@@ -45,14 +52,29 @@ def tiny_config(points_per_job: int) -> str:
                            "rsm": {"parametrisation": ["weights"], "n_center": 1, "max_iterations": 1}})
 
 
-def run(workdir: Path, *args: str) -> tuple[float, str]:
-    """Snakemake in workdir with args: its wall time in seconds and its output (exits with the end of it if the
-    run fails)."""
+def run(workdir: Path, *args: str, timeout: float | None = None) -> tuple[float | None, str]:
+    """Snakemake in workdir with args: its wall time in seconds (None if it was stopped at `timeout`) and its
+    output (exits with the end of it if the run fails)."""
     start = time.perf_counter()
-    proc = subprocess.run([*SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True)
+    try:
+        proc = subprocess.run([*SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired as stopped:
+        output = (stopped.stdout or b"").decode() + (stopped.stderr or b"").decode()
+        return None, output
     if proc.returncode != 0:
         raise SystemExit(f"snakemake {' '.join(args)} failed in {workdir}:\n{proc.stderr[-3000:]}")
     return time.perf_counter() - start, proc.stdout + proc.stderr
+
+
+def pending_reasons(output: str) -> str:
+    """Why the run's queued jobs had not started (squeue's reason), before they are cancelled."""
+    run_id = re.search(r"SLURM run ID: (\S+)", output)
+    if not run_id:
+        return "no SLURM job submitted"
+    queue = subprocess.run(["squeue", "-h", "--name", run_id.group(1), "-o", "%T %r %C cpus %m"],
+                           capture_output=True, text=True).stdout.split("\n")
+    subprocess.run(["scancel", "--name", run_id.group(1)])
+    return "; ".join(sorted({q.strip() for q in queue if q.strip()})) or "no job queued"
 
 
 def slurm_jobs(output: str) -> int:
@@ -64,7 +86,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, nargs="+", default=[1, 4, 8], help="ocp.points_per_job values")
     parser.add_argument("--no-groups", action="store_true", help="leave out the job-group setting")
+    parser.add_argument("--group-size", type=int, default=2, help="batches per group job (must fit a node)")
     parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--timeout", type=float, default=900, help="seconds before a run is stopped")
     parser.add_argument("--no-start", action="store_true", help="use a cluster that is already up")
     record.add_json_option(parser)
     args = parser.parse_args(argv)
@@ -81,7 +105,7 @@ def measure(args) -> list[dict]:
         subprocess.run(["bash", str(tools / "start.sh")], check=True)
     settings = [(f"points_per_job={n}", n, []) for n in args.points]
     if not args.no_groups:
-        settings.append(("groups, points_per_job=1", 1, GROUPS))
+        settings.append((f"groups of {args.group_size}, points_per_job=1", 1, groups(args.group_size)))
     rows = []
     with tempfile.TemporaryDirectory(prefix="slurm_batching_") as tmp:
         base = Path(tmp) / "base"
@@ -95,12 +119,14 @@ def measure(args) -> list[dict]:
                 shutil.copytree(base, work, symlinks=True)
                 (work / "tiny.yaml").write_text(tiny_config(points))
                 wall, output = run(work, "--profile", "workflow/profiles/slurm", TARGET, "--configfile", "tiny.yaml",
-                                   *extra)
-                rows.append({"setting": name, "slurm_jobs": slurm_jobs(output), "wall_s": wall})
+                                   *extra, timeout=args.timeout)
+                note = "" if wall is not None else f"stopped after {args.timeout:.0f} s: {pending_reasons(output)}"
+                rows.append({"setting": name, "slurm_jobs": slurm_jobs(output), "wall_s": wall, "note": note})
                 shutil.rmtree(work)
-    print(f"{'setting':<28} {'SLURM jobs':>10} {'wall_s':>8}")
+    print(f"{'setting':<30} {'SLURM jobs':>10} {'wall_s':>8}  note")
     for row in rows:
-        print(f"{row['setting']:<28} {row['slurm_jobs']:>10} {row['wall_s']:>8.1f}")
+        wall = "-" if row["wall_s"] is None else f"{row['wall_s']:.1f}"
+        print(f"{row['setting']:<30} {row['slurm_jobs']:>10} {wall:>8}  {row['note']}")
     return rows
 
 

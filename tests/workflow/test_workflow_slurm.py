@@ -3,7 +3,8 @@
 Step 1 of the calibration (one response-surface iteration and its verification solve) of a tiny study, from
 kinematics run once and copied into every run: the reference runs it on this machine uninterrupted, and every
 other run must end with the same hash of every CSV and JSON under results/ (exomuscle.core.checksums, timing
-columns left out). No column needed a tolerance: the solves are single-threaded, so the files are identical.
+columns left out). No column needed a tolerance: the solves are single-threaded, so the files are identical
+whichever jobs run side by side (two at a time on one machine, as the cluster places them).
 
 - one machine: Snakemake and its running jobs killed (SIGKILL) while the solves run, then `--unlock` and a rerun
   with `--rerun-incomplete`, as the README says;
@@ -108,7 +109,7 @@ def kinematics(tmp_path_factory) -> Path:
     """The tiny study's kinematics, run once on this machine: every calibration below starts from a copy."""
     work = copy_workflow(tmp_path_factory.mktemp("kinematics"))
     (work / "tiny.yaml").write_text(yaml.safe_dump(TINY))
-    _run(work, KINEMATICS, "--cores", "1", "--configfile", "tiny.yaml")
+    _run(work, KINEMATICS, "--cores", "2", "--configfile", "tiny.yaml")
     return work
 
 
@@ -116,7 +117,7 @@ def kinematics(tmp_path_factory) -> Path:
 def reference(kinematics, tmp_path_factory) -> dict[str, str]:
     """Checksums of the uninterrupted one-machine calibration."""
     work = _clone(kinematics, tmp_path_factory.mktemp("reference") / "run")
-    _run(work, TARGET, "--cores", "1", "--configfile", "tiny.yaml")
+    _run(work, TARGET, "--cores", "2", "--configfile", "tiny.yaml")
     sums = checksums(work / "results")
     assert any(p.startswith("rsm/") for p in sums) and any(p.startswith("ocp/") for p in sums)
     return sums
@@ -124,7 +125,7 @@ def reference(kinematics, tmp_path_factory) -> dict[str, str]:
 
 def test_killed_and_resumed_on_one_machine_gives_the_same_artifacts(kinematics, reference, tmp_path):
     work = _clone(kinematics, tmp_path / "run")
-    args = (TARGET, "--cores", "1", "--configfile", "tiny.yaml")
+    args = (TARGET, "--cores", "2", "--configfile", "tiny.yaml")
     run = Run(work, *args)
     try:
         run.wait_for(lambda: _solve_started(work), "a solve job started")
