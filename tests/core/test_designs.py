@@ -5,7 +5,7 @@ import pytest
 from exomuscle.core.designs import DesignRegistry, UnknownDesignError
 
 
-def one(config, variant):
+def one(config, variant, design):
     return 1
 
 
@@ -13,7 +13,7 @@ def one(config, variant):
 def registry() -> DesignRegistry:
     r = DesignRegistry()
     r.register("study_weights", one, "rule ocp_study_design: the study's optimal weights")
-    r.register(r"rsm-it\d+", lambda config, variant: config["size"][variant], "rule rsm_design: one iteration",
+    r.register(r"rsm-it\d+", lambda config, variant, design: config["size"][variant], "rule rsm_design: one iteration",
                pattern=True)
     return r
 
@@ -69,8 +69,19 @@ def test_registration_needs_a_source_and_a_point_function():
     assert len(r) == 0
 
 
-def test_a_design_solves_at_least_one_point():
+def test_a_design_solves_at_least_one_point_unless_it_may_be_empty():
     r = DesignRegistry()
-    r.register("empty", lambda config, variant: 0, "a design with nothing to solve")
-    with pytest.raises(ValueError, match="at least one"):
+    r.register("empty", lambda config, variant, design: 0, "a design with nothing to solve")
+    with pytest.raises(ValueError, match="at least 1"):
         r.points("empty", {}, "aom")
+    r.register(r"reusing-it\d+", lambda config, variant, design: int(design[-1]) - 1,
+               "a design whose points may all be solved already", pattern=True, may_be_empty=True)
+    assert r.points("reusing-it1", {}, "aom") == 0 and r.points("reusing-it3", {}, "aom") == 2
+    with pytest.raises(ValueError, match="at least 0"):
+        r.points("reusing-it0", {}, "aom")
+
+
+def test_the_point_function_sees_the_design_name(registry):
+    registry.register(r"by-name-\d+", lambda config, variant, design: int(design.rsplit("-", 1)[1]),
+                      "a design sized by its name", pattern=True)
+    assert registry.points("by-name-7", {}, "aom") == 7

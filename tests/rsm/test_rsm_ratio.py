@@ -264,8 +264,9 @@ def test_the_space_narrows_around_an_inside_optimum_down_to_its_width():
     new, why = ratio.narrowed(space, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0)
     assert new == {"r_Q": (-8.0, -6.0), "r_Mu": (-12.0, -11.0)}  # halved, centred, kept inside the old bounds
     assert set(why) == {"r_Q", "r_Mu"} and "narrowed to [-8, -6]" in why["r_Q"]
-    new, _ = ratio.narrowed(new, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0)
-    assert new == {"r_Q": pytest.approx((-7.8, -6.8)), "r_Mu": (-12.0, -11.0)}
+    # on a 5-level line over [-8, -6] (step 0.5) the centre moves to the nearest quarter decade: -7.25
+    new, _ = ratio.narrowed(new, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0, levels=5)
+    assert new == {"r_Q": (-7.75, -6.75), "r_Mu": (-12.0, -11.0)}
     assert ratio.narrowed(new, {"r_Q": -7.3, "r_Mu": -11.1}, 1.0) == (new, {})  # every factor one decade wide
     assert ratio.narrowed(space, {"r_Q": -7.3, "r_Mu": -11.1}, None) == (space, {})
 
@@ -278,6 +279,118 @@ def test_an_inside_optimum_narrows_the_next_space_instead_of_converging(tmp_path
     assert not d["converged"] and not d["final"] and "narrows around it" in d["reason"]
     low, high = d["next_space"]["r_Q"]
     assert high - low == pytest.approx(2.0) and low <= r_opt <= high and -8.0 <= low and high <= -4.0
+
+
+# --- points solved once: reuse across iterations and the space searched twice ---------------------------------
+def solve_search_iteration(tmp_path, variant, space, responses, cfg, iteration, earlier_fits=(), earlier=(),
+                           fail=()):
+    """One iteration as the workflow runs it: a design that takes the points earlier iterations solved
+    (their fit/design_responses.csv), fake solves of the rest (functions of the ratios; the weights in `fail`
+    do not converge), the fit. Returns the design table and the decision."""
+    it = tmp_path / f"it{iteration}"
+    it.mkdir()
+    paths = {k: str(it / f"{k}.{e}") for k, e in (("design", "csv"), ("ocp", "csv"), ("space", "json"),
+                                                   ("reused", "csv"))}
+    before = stage.earlier_solves([str(f / "design_responses.csv") for f in earlier_fits])
+    table = stage.write_design(space, ratio.design_kind(variant), cfg["n_center"], variant, paths["design"],
+                               paths["ocp"], paths["space"], {"iteration": iteration}, ratio_cfg=cfg["ratio"],
+                               solved_before=before, reused_csv=paths["reused"])
+    todo = pd.read_csv(paths["ocp"]).merge(table[["point_id", *ratio.factors_of(variant)]], on="point_id")
+    r = {f: todo[f].to_numpy() for f in ratio.factors_of(variant)}
+    ok = ~np.isin(todo["point_id"], [p for p in fail])
+    out = todo[["point_id", "p_T", "p_Q", "p_Mu"]].assign(
+        status=np.where(ok, "Solve_Succeeded", "Maximum_Iterations_Exceeded"), success=ok, wall_s=0.5, T=1.0,
+        Q=1.0 + np.arange(len(todo)), Mu=0.0, objective=1.0,
+        **{"rrmse_q_pct": np.nan, **{name: fn(r) for name, fn in responses.items()}})
+    out.to_csv(it / "responses.csv", index=False)
+    decision = stage.fit_iteration(paths["design"], str(it / "responses.csv"), paths["space"], variant, iteration,
+                                   cfg, str(it / "fit"), str(it / "decision.json"), reused_csv=paths["reused"],
+                                   earlier_spaces=[dict(s) for s in earlier])
+    return table, decision
+
+
+def test_a_narrowed_space_takes_the_solved_points_its_levels_fall_on(tmp_path, no_figures):
+    """Halving a 5-level line around a centre on the old half steps puts every other new level on an old one:
+    3 of the 5 points are solved already, and the fit sees the same responses as if they had been solved again."""
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"},
+                               narrow_to_decades=1.0))
+    _, d0 = solve_search_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg, 0)
+    assert d0["n_solved"] == 5 and d0["n_reused"] == 0
+    nxt, r_opt = d0["next_space"]["r_Q"], d0["optimum"]["actual"]["r_Q"]
+    centre = min(max(round(r_opt * 2.0) / 2.0, -7.0), -5.0)  # the nearest half step, inside the old bounds
+    assert list(nxt) == [centre - 1.0, centre + 1.0]
+    table, d1 = solve_search_iteration(tmp_path, "aom", {"r_Q": tuple(nxt)}, responses, cfg, 1,
+                                       earlier_fits=[tmp_path / "it0" / "fit"], earlier=[d0["space"]])
+    points = table[table["replicate_of"].isna()].set_index("r_Q")["reused_from"]
+    on_old = [r for r in np.linspace(*nxt, 5) if float(r).is_integer()]  # the old levels were -8, -7, ..., -4
+    assert sorted(points[points != ""].index) == on_old and len(on_old) in (2, 3)
+    first = pd.read_csv(tmp_path / "it0" / "design.csv").drop_duplicates("r_Q").set_index("r_Q")["point_id"]
+    assert all(points[r] == f"it0 point {first[r]}" for r in on_old)
+    assert (d1["n_solved"], d1["n_reused"]) == (5 - len(on_old), len(on_old))
+    assert len(pd.read_csv(tmp_path / "it1" / "ocp.csv")) == 5 - len(on_old)
+    solved = pd.read_csv(tmp_path / "it1" / "fit" / "design_responses.csv")
+    # every run, reused or not, carries the response its ratio gives (the reused from the earlier solve)
+    assert solved["rmse_traj_mm"].to_numpy() == pytest.approx(power_law(solved["r_Q"].to_numpy()), rel=1e-9)  # CSV: 10 digits
+    earlier = pd.read_csv(tmp_path / "it0" / "fit" / "design_responses.csv")
+    reused = solved[solved["reused_from"].notna()]
+    assert set(reused["p_Q"]) <= set(earlier["p_Q"])  # the earlier weights exactly, not recomputed ones
+
+
+def test_a_space_searched_already_is_centred_on_the_optimum_and_costs_no_solve(tmp_path, no_figures):
+    """The default study's Forster search alternated between two r_Q spaces sharing a bound, for six iterations.
+    Going back is refused: the next space is centred on the optimum, and on the face-centred design all of its
+    points are the two spaces' own, so the iteration solves nothing; the search then converges."""
+    def rmse(r):  # both responses are lowest at r_Q = -8.5: the bound the two spaces share
+        return 0.05 * 10.0 ** (0.5 * np.abs(r["r_Q"] + 8.5) + 0.1 * (r["r_Mu"] + 4.0) ** 2)
+
+    def iters(r):
+        return 10.0 + 6.0 * np.abs(r["r_Q"] + 8.5) + (r["r_Mu"] + 4.0) ** 2
+
+    responses = {"rmse_traj_mm": rmse, "iter": iters, "rrmse_q_pct": lambda r: 1.0 + 0.0 * r["r_Q"]}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "linear",
+                                                      "rrmse_q_pct": "linear"}, narrow_to_decades=1.0))
+    a = {"r_Q": (-8.5, -7.5), "r_Mu": (-5.0, -3.0)}
+    b = {"r_Q": (-9.5, -8.5), "r_Mu": (-5.0, -3.0)}
+    _, d0 = solve_search_iteration(tmp_path, "amm-cr", a, responses, cfg, 0)
+    assert d0["next_space"]["r_Q"] == pytest.approx(list(b["r_Q"]))  # optimum at A's low bound: one decade down
+    _, d1 = solve_search_iteration(tmp_path, "amm-cr", b, responses, cfg, 1, [tmp_path / "it0" / "fit"], [a])
+    assert (d1["n_solved"], d1["n_reused"]) == (6, 3)  # the shared face was solved in A
+    assert d1["optimum"]["actual"]["r_Q"] == pytest.approx(-8.5, abs=1e-6)
+    # the rule would go back up to A: centred on -8.5 instead
+    assert d1["next_space"]["r_Q"] == pytest.approx([-9.0, -8.0]) and not d1["final"]
+    assert "searched already" in d1["reasons"]["r_Q"] and "centred on the optimum" in d1["reason"]
+    table, d2 = solve_search_iteration(tmp_path, "amm-cr", d1["next_space"], responses, cfg, 2,
+                                       [tmp_path / "it0" / "fit", tmp_path / "it1" / "fit"], [a, b])
+    assert (d2["n_solved"], d2["n_reused"]) == (0, 9) and len(pd.read_csv(tmp_path / "it2" / "ocp.csv")) == 0
+    assert d2["optimum"]["actual"]["r_Q"] == pytest.approx(-8.5, abs=0.05)
+    summary = stage.summarise([str(tmp_path / f"it{i}" / "decision.json") for i in range(3)], None, "amm-cr",
+                              str(tmp_path / "final.json"), str(tmp_path / "history.csv"),
+                              str(tmp_path / "verification.csv"))
+    assert summary["n_solves"] == 9 + 6 + 0
+    assert pd.read_csv(tmp_path / "history.csv")["n_reused"].tolist() == [0, 3, 9]
+
+
+def test_recentring_keeps_the_width_and_lands_on_the_old_levels():
+    space, back = {"r_Q": (-9.5, -8.5), "r_Mu": (-5.0, -3.0)}, {"r_Q": (-8.5, -7.5), "r_Mu": (-5.0, -3.0)}
+    new, why = ratio.recentred(space, back, {"r_Q": -8.46, "r_Mu": -3.7})
+    assert new == {"r_Q": (-9.0, -8.0), "r_Mu": (-5.0, -3.0)} and set(why) == {"r_Q"}  # -8.46 to the level -8.5
+    assert ratio.same_space(new, {"r_Q": (-9.0 + 1e-12, -8.0), "r_Mu": (-5.0, -3.0)})
+    assert not ratio.same_space(new, back)
+
+
+def test_a_reused_point_whose_solve_failed_stays_excluded_with_its_status(tmp_path, no_figures):
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"},
+                               narrow_to_decades=1.0))
+    _, d0 = solve_search_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg, 0, fail=[1])
+    assert d0["excluded"] == {"1": "Maximum_Iterations_Exceeded"}
+    _, d1 = solve_search_iteration(tmp_path, "aom", {"r_Q": (-8.0, -6.0)}, responses, cfg, 1,
+                                   earlier_fits=[tmp_path / "it0" / "fit"], earlier=[d0["space"]])
+    runs = pd.read_csv(tmp_path / "it1" / "fit" / "design_responses.csv")
+    failed = runs[runs["excluded"] & runs["replicate_of"].isna()]
+    assert failed["reused_from"].tolist() == ["it0 point 1"] and failed["r_Q"].tolist() == [-8.0]
+    assert d1["excluded"] == {str(int(failed["point_id"].iloc[0])): "Maximum_Iterations_Exceeded"}
 
 
 def test_a_space_that_would_leave_its_limits_stops_unconverged(tmp_path, no_figures):

@@ -262,8 +262,15 @@ def test_ratio_calibration_end_to_end(rsm_run):
             assert np.log10(design["p_Q"] / design["p_T"]).to_numpy() == pytest.approx(design["r_Q"].to_numpy())
             assert (design["p_T"] == 1.0e3).all()
             solved = pd.read_csv(ocp_dir / variant / f"rsm-ratio-it{i}" / "responses.csv")
-            assert len(solved) == runs - 2
             decision = json.loads((rsm_dir / variant / f"it{i}" / "decision.json").read_text())
+            # the replicates are copies, and a point an earlier iteration solved is taken from it
+            assert len(solved) == decision["n_solved"] == runs - 2 - decision["n_reused"]
+            taken = design[design["reused_from"].notna()]
+            for _, row in taken.iterrows():
+                j, point = row["reused_from"].removeprefix("it").split(" point ")
+                source = pd.read_csv(ocp_dir / variant / f"rsm-ratio-it{j}" / "responses.csv").set_index("point_id")
+                assert source.loc[int(point), "p_Q"] == row["p_Q"]  # the same weights, to the digit
+            assert decision["n_reused"] == (0 if i == 0 else len(taken))
             if decision.get("optimum"):
                 assert decision["scales"]["rmse_traj_mm"] == "log10"
                 assert (rsm_dir / variant / f"it{i}" / "fit" / "scales.csv").exists()

@@ -291,14 +291,38 @@ def rsm_params(variant, parametrisation="weights"):
 
 def rsm_design_inputs(wildcards, parametrisation):
     """Iteration 0 of step 1 reads only the config; of step 2, step 1's last decision and the p_Mu bound; a
-    later iteration, the previous iteration's decision. (Step 2 reads step 1's decisions, not its summary, so
-    that a new summary or report of step 1 reruns nothing of step 2.)"""
+    later iteration, the previous iteration's decision, and in the ratio search every earlier iteration's fit
+    (the points they solved, which it takes instead of solving them again). (Step 2 reads step 1's decisions,
+    not its summary, so that a new summary or report of step 1 reruns nothing of step 2.)"""
     i, search = int(wildcards.i), f"{RSM}/{parametrisation}/{wildcards.variant}"
     if i > 0:
-        return {"previous": f"{search}/it{i - 1}/decision.json"}
+        earlier = {"earlier": [f"{search}/it{j}/fit" for j in range(i)]} if parametrisation == "ratio" else {}
+        return {"previous": f"{search}/it{i - 1}/decision.json", **earlier}
     if wildcards.variant == vocab.ARM_ONLY:
         return {}
     return {"step1": rsm_decisions(vocab.ARM_ONLY, parametrisation)[-1], "pmu_bound": f"{search}/pmu_bound.json"}
+
+
+def rsm_ratio_points(variant, design):
+    """Points the ratio search's OCP design rsm-ratio-it<i> solves: its table's rows (written by the
+    rsm_ratio_design checkpoint, which leaves out the points earlier iterations solved)."""
+    i = int(design.rsplit("it", 1)[1])
+    table = checkpoints.rsm_ratio_design.get(variant=variant, i=i).output.ocp
+    with open(table) as f:
+        return sum(1 for line in f if line.strip()) - 1
+
+
+def rsm_fit_inputs(wildcards):
+    """An iteration's design, space and responses; in the ratio search also the responses it took from earlier
+    iterations (reused.csv) and their decisions (the spaces searched, which the update rule must not go back
+    to)."""
+    search = f"{RSM}/{wildcards.parametrisation}/{wildcards.variant}"
+    out = {"design": f"{search}/it{wildcards.i}/design.csv", "space": f"{search}/it{wildcards.i}/space.json",
+           "responses": rsm_ocp_responses(wildcards.variant, wildcards.parametrisation, f"it{wildcards.i}")}
+    if wildcards.parametrisation == "ratio":
+        out["reused"] = f"{search}/it{wildcards.i}/reused.csv"
+        out["earlier"] = [f"{search}/it{j}/decision.json" for j in range(int(wildcards.i))]
+    return out
 
 
 def rsm_ocp_responses(variant, parametrisation, what):

@@ -2,7 +2,7 @@
 # Designs live in results/ocp/<study>/<task>/<variant>/<design>/design.csv, each registered by the stage that
 # writes it (DESIGNS, common.smk); this stage's own is `study_weights`, the one-point design of the study's
 # optimal weights (Table 4.13) for each variant.
-DESIGNS.register("study_weights", lambda config, variant: 1,
+DESIGNS.register("study_weights", lambda config, variant, design: 1,
                  "rule ocp_study_design: one point, the variant's weights in ocp.study_weights (Table 4.13)")
 
 

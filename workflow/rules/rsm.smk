@@ -9,18 +9,21 @@
 # the others take it as the wildcard {parametrisation}.
 from exomuscle.rsm.stage import factors_of, iteration_points, solved_points
 
-# The designs this stage writes for the OCP rules to solve, and their number of points (known from the config).
-DESIGNS.register(r"rsm-it\d+", lambda config, variant: iteration_points(variant, config["rsm"]),
+# The designs this stage writes for the OCP rules to solve, and their number of points: known from the config,
+# except for the ratio search's iterations, which leave out the points an earlier iteration solved (read from the
+# design its checkpoint wrote; every point of an iteration can be a solved one).
+DESIGNS.register(r"rsm-it\d+", lambda config, variant, design: iteration_points(variant, config["rsm"]),
                  "rule rsm_design: iteration <i> of the variant's search, its non-centre points and one centre point",
                  pattern=True)
-DESIGNS.register("rsm-verify", lambda config, variant: 1,
+DESIGNS.register("rsm-verify", lambda config, variant, design: 1,
                  "rule rsm_verification_design: one point, the optimum of the search's last iteration")
-DESIGNS.register("rsm-bbd", lambda config, variant: solved_points("bbd", len(factors_of(variant))),
+DESIGNS.register("rsm-bbd", lambda config, variant, design: solved_points("bbd", len(factors_of(variant))),
                  "rule rsm_bbd_design: a Box-Behnken design on the final space of a step-2 search")
-DESIGNS.register(r"rsm-ratio-it\d+", lambda config, variant: iteration_points(variant, config["rsm"], "ratio"),
+DESIGNS.register(r"rsm-ratio-it\d+", lambda config, variant, design: rsm_ratio_points(variant, design),
                  "rule rsm_ratio_design: iteration <i> of the variant's search over the weight ratios, its non-centre "
-                 "points and one centre point", pattern=True)
-DESIGNS.register("rsm-ratio-verify", lambda config, variant: 1,
+                 "points and one centre point, less those an earlier iteration solved", pattern=True,
+                 may_be_empty=True)
+DESIGNS.register("rsm-ratio-verify", lambda config, variant, design: 1,
                  "rule rsm_ratio_verification_design: one point, the optimum of the ratio search's last iteration")
 
 
@@ -51,28 +54,40 @@ rule rsm_design:
         "../scripts/rsm_design.py"
 
 
-use rule rsm_design as rsm_ratio_design with:
+# A checkpoint, and so written out in full (`use rule` does not make one): its OCP design leaves out the points
+# earlier iterations solved, so the OCP rules plan its batches from the table it writes (rsm_ratio_points).
+checkpoint rsm_ratio_design:
+    localrule: True
     input:
         unpack(lambda w: rsm_design_inputs(w, "ratio")),
     output:
         design=f"{RSM}/ratio/{{variant}}/it{{i}}/design.csv",
         space=f"{RSM}/ratio/{{variant}}/it{{i}}/space.json",
         ocp=f"{OCP_DIR}/{RSM_TASK}/{{variant}}/rsm-ratio-it{{i}}/design.csv",
+        reused=f"{RSM}/ratio/{{variant}}/it{{i}}/reused.csv",
     params:
         rsm=lambda w: rsm_params(w.variant, "ratio"),
         parametrisation="ratio",
+    wildcard_constraints:
+        variant=vocab.wildcard(vocab.VARIANTS),
+        i=r"\d+",
     log:
         f"logs/{STUDY}/rsm/ratio/{{variant}}_it{{i}}_design.log",
     benchmark:
         f"benchmarks/out/{STUDY}/rsm/ratio/{{variant}}_it{{i}}_design.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=300,
+        runtime=2,
+    script:
+        "../scripts/rsm_design.py"
 
 
 checkpoint rsm_fit:
     localrule: True
     input:
-        design=f"{RSM}/{{parametrisation}}/{{variant}}/it{{i}}/design.csv",
-        space=f"{RSM}/{{parametrisation}}/{{variant}}/it{{i}}/space.json",
-        responses=lambda w: rsm_ocp_responses(w.variant, w.parametrisation, f"it{w.i}"),
+        unpack(rsm_fit_inputs),
     output:
         decision=f"{RSM}/{{parametrisation}}/{{variant}}/it{{i}}/decision.json",
         fit=report(directory(f"{RSM}/{{parametrisation}}/{{variant}}/it{{i}}/fit"), patterns=["{name}.png"],

@@ -4,7 +4,7 @@ from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
 from exomuscle.rsm.contracts import Decision, PmuBound  # noqa: E402
-from exomuscle.rsm.stage import design_kind, first_space, write_design  # noqa: E402
+from exomuscle.rsm.stage import design_kind, earlier_solves, first_space, write_design  # noqa: E402
 
 i, o, w, rsm = snakemake.input, snakemake.output, snakemake.wildcards, snakemake.params.rsm
 parametrisation = snakemake.params.parametrisation
@@ -18,8 +18,10 @@ else:
         raise ValueError(f"{i.previous}: the search ended there ({previous.reason}): no next space")
     space, origin = previous.next_space, {"from": f"decision of iteration {int(w.i) - 1}"}
 if parametrisation == "ratio":
+    before = earlier_solves([f"{fit}/design_responses.csv" for fit in i.get("earlier", [])])
     write_design(space, design_kind(w.variant, rsm, parametrisation), rsm["n_center"], w.variant, o.design, o.ocp,
-                 o.space, {**origin, "iteration": int(w.i)}, ratio_cfg=rsm["ratio"])
+                 o.space, {**origin, "iteration": int(w.i)}, ratio_cfg=rsm["ratio"], solved_before=before,
+                 reused_csv=o.reused)
 else:
     write_design(space, design_kind(w.variant, rsm), rsm["n_center"], w.variant, o.design, o.ocp, o.space,
                  {**origin, "iteration": int(w.i)}, rsm["coding"])

@@ -1,14 +1,16 @@
 """The registry of design tables the OCP stage solves: which stage declares each design, and its size.
 
 A design is one table of weights (results/ocp/<study>/<task>/<variant>/<design>/design.csv) that the OCP rules
-solve in batches. The rules must know how many points it has before the table exists (to plan the batches), so
-each stage declares its designs here, in its rules file:
+solve in batches. The rules must know how many points it has to plan the batches, so each stage declares its
+designs here, in its rules file, with a function of (config, variant, design name) that gives their size:
 
-    DESIGNS.register("study_weights", lambda config, variant: 1, "rule ocp_study_design: ...")
+    DESIGNS.register("study_weights", lambda config, variant, design: 1, "rule ocp_study_design: ...")
     DESIGNS.register(r"rsm-it\\d+", points_of_iteration, "rule rsm_design: ...", pattern=True)
 
-and the OCP rules ask `DESIGNS.points(design, config, variant)`. A design nobody declared is an error that
-names it and every registered one, instead of a silent guess.
+Most sizes follow from the config alone; a design whose size depends on its table (the ratio search's, which
+leaves out the points earlier iterations solved) reads it through its rule's checkpoint, and may declare that
+it can be empty. The OCP rules ask `DESIGNS.points(design, config, variant)`. A design nobody declared is an
+error that names it and every registered one, instead of a silent guess.
 """
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ import re
 from dataclasses import dataclass
 from typing import Callable
 
-PointCount = Callable[[dict, str], int]  # (config, variant) -> number of points the design solves
+PointCount = Callable[[dict, str, str], int]  # (config, variant, design) -> number of points the design solves
 
 
 class UnknownDesignError(LookupError):
@@ -31,6 +33,7 @@ class Design:
     points: PointCount
     source: str  # where its design.csv comes from (the rule that writes it)
     pattern: bool = False
+    may_be_empty: bool = False  # a design whose points may all be solved already (0 to solve)
 
     def matches(self, design: str) -> bool:
         return bool(re.fullmatch(self.name, design)) if self.pattern else design == self.name
@@ -45,13 +48,14 @@ class DesignRegistry:
     def __init__(self) -> None:
         self._designs: list[Design] = []
 
-    def register(self, name: str, points: PointCount, source: str, pattern: bool = False) -> Design:
+    def register(self, name: str, points: PointCount, source: str, pattern: bool = False,
+                 may_be_empty: bool = False) -> Design:
         """Declare a design `name` (a regular expression matched in full when `pattern`), whose number of points
-        `points(config, variant)` gives, and say where its table comes from (`source`, one line)."""
+        `points(config, variant, design)` gives, and say where its table comes from (`source`, one line)."""
         if not name or not source.strip():
             raise ValueError("a design needs a name and a one-line description of where its table comes from")
         if not callable(points):
-            raise TypeError(f"design {name!r}: points must be a function of (config, variant)")
+            raise TypeError(f"design {name!r}: points must be a function of (config, variant, design)")
         if pattern:
             re.compile(name)  # a malformed expression is an error here, not at the first lookup
         for d in self._designs:
@@ -60,7 +64,7 @@ class DesignRegistry:
             # a name and a pattern that matches it would make the lookup ambiguous
             if (not pattern and d.matches(name)) or (pattern and not d.pattern and re.fullmatch(name, d.name)):
                 raise ValueError(f"design {name!r} overlaps the registered design {d}")
-        design = Design(name, points, source.strip(), pattern)
+        design = Design(name, points, source.strip(), pattern, may_be_empty)
         self._designs.append(design)
         return design
 
@@ -76,10 +80,12 @@ class DesignRegistry:
         return found[0]
 
     def points(self, design: str, config: dict, variant: str) -> int:
-        """Number of points `design` solves for `variant`, from the config alone (the table need not exist)."""
-        n = self.lookup(design).points(config, variant)
-        if not isinstance(n, int) or isinstance(n, bool) or n < 1:
-            raise ValueError(f"design {design!r} ({variant}): {n!r} points; a design solves at least one")
+        """Number of points `design` solves for `variant`."""
+        found = self.lookup(design)
+        n = found.points(config, variant, design)
+        least = 0 if found.may_be_empty else 1
+        if not isinstance(n, int) or isinstance(n, bool) or n < least:
+            raise ValueError(f"design {design!r} ({variant}): {n!r} points; a design solves at least {least}")
         return n
 
     def names(self) -> list[str]:

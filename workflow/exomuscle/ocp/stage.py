@@ -19,6 +19,7 @@ from exomuscle.ocp.records import (
     read_design,
     read_responses,
     read_stats,
+    response_columns,
     response_row,
     write_responses,
 )
@@ -63,7 +64,10 @@ def solve_batch(design_csv: str, batch: int, points_per_job: int, inputs: dict, 
 
 
 def gather(batch_dirs: list[str], out_csv: str) -> pd.DataFrame:
-    table = pd.concat([read_responses(Path(d) / "responses.csv") for d in batch_dirs], ignore_index=True)
+    """One responses table from a design's batches (a table with no rows for a design with nothing to solve:
+    every point of a ratio-search iteration can be one an earlier iteration solved)."""
+    tables = [read_responses(Path(d) / "responses.csv") for d in batch_dirs]
+    table = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame(columns=response_columns())
     write_table_csv(out_csv, table)
     return table
 

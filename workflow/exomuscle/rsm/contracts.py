@@ -278,8 +278,9 @@ class Decision(_Contract):
     weight (`reasons`), the responses left out of the desirability, the optimum, the R² per response and the
     lowest p_Q·Q of the design (the p_Mu bound search's threshold); an iteration whose solves failed has none
     of these (`optimum` None, `final` true, `converged` false). The ratio parametrisation's fitted iterations also
-    say on which scale each fitted response was modelled (`scales`: linear or log10). `excluded` names the points
-    whose solve failed (point id -> IPOPT status): left out of the fit, or the reason the search stopped."""
+    say on which scale each fitted response was modelled (`scales`: linear or log10), and how many of their runs
+    took an earlier iteration's solve (`n_reused`; `n_solved` counts the new solves only). `excluded` names the
+    points whose solve failed (point id -> IPOPT status): left out of the fit, or the reason the search stopped."""
     variant: str
     iteration: int
     kind: str
@@ -298,6 +299,7 @@ class Decision(_Contract):
     lowest_pQ_Q: float | None = None
     scales: dict[str, str] | None = None
     excluded: dict[str, str] | None = None
+    n_reused: int | None = None
 
     def __post_init__(self):
         present = [k for k in _FITTED[:-1] if getattr(self, k) is not None]
@@ -322,6 +324,8 @@ class Decision(_Contract):
             out["scales"] = self.scales
         if self.excluded is not None:
             out["excluded"] = self.excluded
+        if self.n_reused is not None:
+            out["n_reused"] = self.n_reused
         return out
 
     @classmethod
@@ -341,7 +345,8 @@ class Decision(_Contract):
                    converged=_get(d, at, "converged", _bool),
                    next_space=_get(d, at, "next_space", _space, nullable=True),
                    reason=_get(d, at, "reason", _str), scales=_optional(d, at, "scales", _mapping(_str)),
-                   excluded=_optional(d, at, "excluded", _mapping(_str)), **fitted)
+                   excluded=_optional(d, at, "excluded", _mapping(_str)),
+                   n_reused=_optional(d, at, "n_reused", _int), **fitted)
 
 
 # --- pmu_bound.json ------------------------------------------------------------------------------------------

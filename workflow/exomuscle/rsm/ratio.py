@@ -17,6 +17,13 @@ and each response may be modelled on a log scale (exomuscle.rsm.surface.Log10Fit
 in decades; the study's update rule (x10 or /10 of a space whose optimum sits at a bound) moves them by one decade.
 Step 1 has a single factor, for which there is no central composite design: it uses `levels` equally spaced
 levels (exomuscle.rsm.doe.line). Step 2 has two factors: the face-centred design (a Box-Behnken one needs three).
+
+A point is solved once per search. Solves are deterministic, so a design point an earlier iteration solved
+(the same ratios) takes that solve's responses (`reuse`). The space moves so that points fall on old ones:
+a shift is one decade, a whole number of level steps; a narrowed space halves around the optimum moved to the
+nearest half step (`narrowed`), so every other new level is an old one; and a space the update rule would go
+back to (the optimum on the bound two spaces share, where the study's rule alternates between them for ever) is
+centred on the optimum instead, on an old level (`recentred`), every point of it solved already.
 """
 from __future__ import annotations
 
@@ -36,6 +43,8 @@ RATIO_OF = {"r_Q": "p_Q", "r_Mu": "p_Mu"}
 SHIFT_DECADES = 1.0
 #: The width, in decades, of r_Mu's initial space: the study's [bound/100, bound] for p_Mu.
 PMU_SPAN_DECADES = 2.0
+#: Two ratios (or bounds) closer than this are the same point of the search.
+TOLERANCE_DECADES = 1e-9
 
 
 def factors_of(variant: str) -> tuple[str, ...]:
@@ -101,12 +110,26 @@ def solved_points(variant: str, levels: int) -> int:
     return len(coded)
 
 
-def narrowed(space: Mapping[str, tuple[float, float]], optimum: Mapping[str, float],
-             min_width: float | None) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
+def levels_of(variant: str, levels: int) -> int:
+    """Levels per factor of the variant's design: `levels` on step 1's line, 3 on step 2's face-centred design."""
+    return levels if design_kind(variant) == "line" else 3
+
+
+def _snap(value: float, origin: float, step: float) -> float:
+    """`value` moved to the nearest point origin + k·step."""
+    return origin + round((value - origin) / step) * step
+
+
+def narrowed(space: Mapping[str, tuple[float, float]], optimum: Mapping[str, float], min_width: float | None,
+             levels: int = 3) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
     """Once the optimum sits inside the space, the space narrows around it: each factor wider than `min_width`
     decades halves (never below `min_width`), centred on the optimum and kept inside the old bounds. A quadratic
     over four decades of a ratio cannot follow a response between its three levels (the verification misses by
-    10-20 % there); over one decade it can. Returns the new space and the reason per factor that narrowed."""
+    10-20 % there); over one decade it can.
+
+    The centre is the optimum moved to the nearest half step of the old design's `levels` levels, so that when the
+    width halves the new levels fall on the old ones every other level: those points are solved already
+    (exomuscle.rsm.ratio.reuse). Returns the new space and the reason per factor that narrowed."""
     new, reasons = {f: tuple(b) for f, b in space.items()}, {}
     if min_width is None:
         return new, reasons
@@ -115,8 +138,58 @@ def narrowed(space: Mapping[str, tuple[float, float]], optimum: Mapping[str, flo
         if width <= min_width + 1e-12:
             continue
         half = max(width / 2.0, min_width) / 2.0
-        centre = min(max(optimum[f], low + half), high - half)
+        centre = _snap(optimum[f], low, width / (levels - 1) / 2.0)
+        centre = min(max(centre, low + half), high - half)
         new[f] = (centre - half, centre + half)
         reasons[f] = (f"optimum inside [{low:.3g}, {high:.3g}] at {optimum[f]:.3g}: narrowed to "
                       f"[{new[f][0]:.3g}, {new[f][1]:.3g}] around it (rsm.ratio.narrow_to_decades {min_width:g})")
     return new, reasons
+
+
+def same_space(a: Mapping[str, tuple[float, float]], b: Mapping[str, tuple[float, float]]) -> bool:
+    """The same bounds for every factor (to 1e-9 decades)."""
+    return a.keys() == b.keys() and all(abs(a[f][i] - b[f][i]) < TOLERANCE_DECADES for f in a for i in (0, 1))
+
+
+def recentred(space: Mapping[str, tuple[float, float]], new_space: Mapping[str, tuple[float, float]],
+              optimum: Mapping[str, float], levels: int = 3) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
+    """The space to search when the update rule would go back to one searched already: the optimum then sits
+    on the bound the two spaces share, and the rule would alternate between them for ever (the default study's
+    Forster search did, six iterations long). Each factor the rule moved is instead centred on the optimum, the
+    width kept, the centre on the nearest level of the old design, so that every level of the new design is one
+    of the two spaces' (all solved already). Returns that space and the reason per factor moved."""
+    out, reasons = {f: tuple(b) for f, b in new_space.items()}, {}
+    for f, (low, high) in space.items():
+        if abs(new_space[f][0] - low) < TOLERANCE_DECADES and abs(new_space[f][1] - high) < TOLERANCE_DECADES:
+            continue
+        width = high - low
+        centre = _snap(optimum[f], low, width / (levels - 1))
+        out[f] = (centre - width / 2.0, centre + width / 2.0)
+        reasons[f] = (f"the update rule's next space for {f}, [{new_space[f][0]:.4g}, {new_space[f][1]:.4g}], was "
+                      f"searched already and the optimum {optimum[f]:.4g} sits on the bound it shares with "
+                      f"[{low:.4g}, {high:.4g}]: centred on it instead -> [{out[f][0]:.4g}, {out[f][1]:.4g}]")
+    return out, reasons
+
+
+def reuse(design: pd.DataFrame, solved: pd.DataFrame, factors: tuple[str, ...]) -> pd.DataFrame:
+    """The design's points that an earlier iteration of the same search solved already (the same ratios, to
+    1e-9 decades): a deterministic solve at the same weights gives the same responses, so they are taken, not
+    solved again. `solved` holds the earlier iterations' solved points (iteration, point_id, the factors, the
+    weights and the solve's columns, as in their design_responses.csv; replicates and reused rows are left out
+    by the caller). Returns one row per reused design point: point_id, from_iteration, from_point and the earlier
+    row's weights and solve columns."""
+    columns = ["point_id", "from_iteration", "from_point"]
+    if solved.empty:
+        return pd.DataFrame(columns=columns)
+    rows = []
+    points = design[design["replicate_of"].isna()]
+    earlier = solved[list(factors)].to_numpy(dtype=float)
+    for _, point in points.iterrows():
+        gap = np.abs(earlier - point[list(factors)].to_numpy(dtype=float)).max(axis=1)
+        match = np.flatnonzero(gap < TOLERANCE_DECADES)
+        if match.size:
+            source = solved.iloc[match[0]]
+            rows.append({"point_id": int(point["point_id"]), "from_iteration": int(source["iteration"]),
+                         "from_point": int(source["point_id"]),
+                         **source.drop(labels=["iteration", "point_id"]).to_dict()})
+    return pd.DataFrame(rows, columns=None if rows else columns)

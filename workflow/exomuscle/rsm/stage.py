@@ -82,11 +82,14 @@ def iteration_points(variant: str, rsm_cfg: dict, parametrisation: str = WEIGHTS
 # --- designs -----------------------------------------------------------------------------------------------
 def write_design(space: dict[str, tuple[float, float]], kind: str, n_center: int, variant: str, full_csv: str,
                  ocp_csv: str, space_json: str, origin: dict, coding: str = "linear",
-                 ratio_cfg: dict | None = None) -> pd.DataFrame:
+                 ratio_cfg: dict | None = None, solved_before: pd.DataFrame | None = None,
+                 reused_csv: str | None = None) -> pd.DataFrame:
     """The design over `space` (full, with its replicates, in the study's run order) and the points to solve.
     `origin` says where the space comes from, written into space.json: {"from": why, "iteration": i}, either
     or both left out. With `ratio_cfg` (rsm.ratio: p_T, levels) the space is one of the ratio parametrisation's
-    (`kind` and `coding` are then its own: ratio.design_kind, linear in the log10 ratios)."""
+    (`kind` and `coding` are then its own: ratio.design_kind, linear in the log10 ratios), and its points that
+    an earlier iteration solved (`solved_before`, from `earlier_solves`) are not solved again: the design names
+    them (`reused_from`), takes the earlier weights exactly, and `reused_csv` holds their responses."""
     unknown = set(origin) - {"from", "iteration"}
     if unknown:
         raise ValueError(f"origin of a design space: unknown keys {sorted(unknown)} (allowed: from, iteration)")
@@ -97,15 +100,56 @@ def write_design(space: dict[str, tuple[float, float]], kind: str, n_center: int
         levels = ratio_cfg.get("levels", 5) if kind == "line" else None
         table = ratio.design_table(variant, factors, n_center, ratio_cfg["p_T"], levels or 5)
         extra = dict(parametrisation=ratio.NAME, fixed={"p_T": float(ratio_cfg["p_T"])}, levels=levels)
+        taken = ratio.reuse(table, pd.DataFrame() if solved_before is None else solved_before, tuple(factors))
+        table = _with_reused(table, taken, [*factors, "p_T", "p_Q", "p_Mu"])
+        if reused_csv is not None:
+            columns = ["point_id", "from_iteration", "from_point", *SOLVE_COLUMNS]
+            write_table_csv(reused_csv, taken[columns] if len(taken) else pd.DataFrame(columns=columns))
     else:
         factors = {f: tuple(space[f]) for f in factors_of(variant)}
         fixed = {} if "p_Mu" in factors else {"p_Mu": 0.0}
         table = doe.design_table(kind, factors, n_center, fixed=fixed, coding=coding)
     write_table_csv(full_csv, table)
-    write_table_csv(ocp_csv, table[table["replicate_of"].isna()][["point_id", "p_T", "p_Q", "p_Mu"]])
+    write_table_csv(ocp_csv, table[to_solve(table)][["point_id", "p_T", "p_Q", "p_Mu"]])
     Space(variant=variant, kind=kind, n_center=n_center, coding=coding, space=factors, origin=origin.get("from"),
           iteration=origin.get("iteration"), **extra).write(space_json)
     return table
+
+
+def reused(table: pd.DataFrame) -> pd.Series:
+    """The design's runs that take an earlier iteration's solve (`reused_from` set; read back, "" is NaN)."""
+    if "reused_from" not in table:
+        return pd.Series(False, index=table.index)
+    return table["reused_from"].notna() & table["reused_from"].astype(object).ne("")
+
+
+def to_solve(table: pd.DataFrame) -> pd.Series:
+    """The design's runs its OCP design solves: neither a replicate nor a point an earlier iteration solved."""
+    return table["replicate_of"].isna() & ~reused(table)
+
+
+def _with_reused(table: pd.DataFrame, reused: pd.DataFrame, exact: list[str]) -> pd.DataFrame:
+    """The design with `reused_from` ("it<j> point <p>", "" for a point to solve) and, on a reused point, the
+    earlier point's exact factors and weights (they agree to 1e-9 decades; the table shows what was solved)."""
+    out = table.copy()
+    out.insert(out.columns.get_loc("replicate_of") + 1, "reused_from", "")
+    for _, row in reused.iterrows():
+        at = out.index[out["point_id"] == row["point_id"]]
+        out.loc[at, "reused_from"] = f"it{int(row['from_iteration'])} point {int(row['from_point'])}"
+        out.loc[at, exact] = row[exact].to_numpy(dtype=float)
+    return out
+
+
+def earlier_solves(design_responses_csvs: list[str]) -> pd.DataFrame:
+    """The points earlier iterations of a search solved, from their fits' design_responses.csv given in
+    iteration order: one row per solve (replicates and points those iterations reused left out), with its
+    iteration."""
+    frames = []
+    for j, path in enumerate(design_responses_csvs):
+        table = pd.read_csv(path)
+        own = to_solve(table)
+        frames.append(table[own].drop(columns=["replicate_of", "reused_from"], errors="ignore").assign(iteration=j))
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
 def first_space(variant: str, rsm_cfg: dict, step1_last: Decision | None, pmu_bound: PmuBound | None,
@@ -125,8 +169,11 @@ def first_space(variant: str, rsm_cfg: dict, step1_last: Decision | None, pmu_bo
 
 
 # --- one iteration's fit and decision ----------------------------------------------------------------------
-def with_responses(design: pd.DataFrame, solved: pd.DataFrame) -> pd.DataFrame:
-    """The full design with every run's responses; replicates take those of the point they replicate."""
+def with_responses(design: pd.DataFrame, solved: pd.DataFrame, taken: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The full design with every run's responses; replicates take those of the point they replicate, and a
+    reused point those of the earlier solve (`taken`, the design's reused.csv)."""
+    if taken is not None and len(taken):
+        solved = pd.concat([solved, taken.drop(columns=["from_iteration", "from_point"])], ignore_index=True)
     solved = solved.set_index("point_id")
     source = design["replicate_of"].fillna(design["point_id"]).astype(int)
     missing = sorted(set(source) - set(solved.index))
@@ -170,12 +217,15 @@ def _limit_breaches(space: dict, new_space: dict, limits: dict[str, list[float]]
     return out
 
 
-def solved_design(design_csv: str, responses_csv: str, out: Path) -> tuple[pd.DataFrame, dict[int, str]]:
+def solved_design(design_csv: str, responses_csv: str, out: Path,
+                  reused_csv: str | None = None) -> tuple[pd.DataFrame, dict[int, str]]:
     """The design with its responses (written to out/design_responses.csv) and the points whose solve failed
     (point_id -> IPOPT status). A failed solve's run is kept, flagged `excluded` with its reason, and left out of
-    the regression: a non-converged iterate is no response. A replicate of a failed point goes with it."""
+    the regression: a non-converged iterate is no response. A replicate of a failed point goes with it, and so
+    does a reused point whose earlier solve failed (the same weights fail the same way)."""
     out.mkdir(parents=True, exist_ok=True)
-    table = with_responses(pd.read_csv(design_csv), pd.read_csv(responses_csv))
+    taken = pd.read_csv(reused_csv) if reused_csv else None
+    table = with_responses(pd.read_csv(design_csv), pd.read_csv(responses_csv), taken)
     source = table["replicate_of"].fillna(table["point_id"]).astype(int)
     failed_runs = ~table["success"].astype(bool)
     table["excluded"] = failed_runs
@@ -246,9 +296,13 @@ def response_scales(table: pd.DataFrame, factors: list[str], responses: list[str
 
 
 def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant: str, iteration: int,
-                  rsm_cfg: dict, fit_dir: str, decision_json: str) -> dict:
+                  rsm_cfg: dict, fit_dir: str, decision_json: str, reused_csv: str | None = None,
+                  earlier_spaces: list[dict] | None = None) -> dict:
     """Fit, optimise the desirability, apply the update rule; decision.json says what happens next. Returns the
-    decision as written (its JSON mapping).
+    decision as written (its JSON mapping). The ratio parametrisation also takes its design's reused points
+    (`reused_csv`) and the spaces its earlier iterations searched (`earlier_spaces`): a next space among them
+    is re-centred on the optimum instead (ratio.recentred), and the search stops converged if that one was
+    searched too.
 
     A failed solve (max_iter, a restoration failure, ...) is excluded from the fit and named in the decision
     (`excluded`: point -> status) and in design_responses.csv. Only when the runs left cannot determine the
@@ -256,10 +310,12 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     out = Path(fit_dir)
     space_info = Space.read(space_json)
     space = dict(space_info.space)
-    table, failed = solved_design(design_csv, responses_csv, out)
+    table, failed = solved_design(design_csv, responses_csv, out, reused_csv)
+    fresh = to_solve(table)
     solved = dict(variant=variant, iteration=iteration, kind=space_info.kind, space=space, n_runs=len(table),
-                  n_solved=int(table["replicate_of"].isna().sum()),
-                  solve_wall_s=float(table.loc[table["replicate_of"].isna(), "wall_s"].sum()))
+                  n_solved=int(fresh.sum()), solve_wall_s=float(table.loc[fresh, "wall_s"].sum()))
+    if "reused_from" in table:
+        solved["n_reused"] = int(reused(table).sum())
     named = ", ".join(f"point {p} ({s})" for p, s in failed.items())
     kept = table[~table["excluded"]]
     cannot = unfittable(kept, [doe.coded_name(f) for f in space]) if failed else None
@@ -289,16 +345,27 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                                           scope=rsm_cfg["desirability"]["scope"],
                                           shift=ratio.SHIFT_DECADES if by_ratio else None)
     converged = all(tuple(new_space[f]) == tuple(space[f]) for f in space)
-    narrowing = {}
-    if converged and by_ratio:
-        new_space, narrowing = ratio.narrowed(space, optimum.actual, rsm_cfg["ratio"]["narrow_to_decades"])
-        reasons = {**reasons, **narrowing}
-        converged = not narrowing
+    narrowing, recentring, cycled = {}, {}, None
+    if by_ratio:
+        levels = ratio.levels_of(variant, space_info.levels or 3)
+        if converged:
+            new_space, narrowing = ratio.narrowed(space, optimum.actual, rsm_cfg["ratio"]["narrow_to_decades"],
+                                                  levels)
+            reasons = {**reasons, **narrowing}
+            converged = not narrowing
+        elif any(ratio.same_space(new_space, seen) for seen in earlier_spaces or ()):
+            new_space, recentring = ratio.recentred(space, new_space, optimum.actual, levels)
+            reasons = {**reasons, **recentring}
+            if any(ratio.same_space(new_space, seen) for seen in [*(earlier_spaces or ()), space]):
+                cycled = "the space centred on the optimum was searched too"
+                converged, new_space = True, dict(space)
     last = iteration + 1 >= rsm_cfg["max_iterations"]
     breaches = _limit_breaches(space, new_space, rsm_cfg["ratio"]["limits"]) if by_ratio else {}
     met = "".join(f"; {r} meets its target ({specs[r].target:g}) at every run: d = 1 everywhere"
                   for r in specs if specs[r].met)
-    if converged:
+    if cycled:
+        why = f"the update rule goes back to a searched space and {cycled}: the search has converged"
+    elif converged:
         why = "no factor changes: the search has converged"
     elif breaches:
         why = "; ".join(breaches.values()) + ": stopped unconverged"
@@ -306,6 +373,8 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
         why = f"max_iterations ({rsm_cfg['max_iterations']}) reached before convergence"
     elif narrowing:
         why = "the optimum sits inside the space: it narrows around it, next iteration"
+    elif recentring:
+        why = "the update rule goes back to a searched space: centred on the optimum instead, next iteration"
     else:
         why = "a factor's optimum sits at a bound: next iteration"
     decision = Decision(
@@ -345,6 +414,7 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
     rows = []
     for d in decisions:
         row = {"iteration": d.iteration, "kind": d.kind, "n_runs": d.n_runs, "n_solved": d.n_solved,
+               **({} if d.n_reused is None else {"n_reused": d.n_reused}),
                "n_failed": len(d.excluded or {}), "solve_wall_s": d.solve_wall_s, "decision": d.reason}
         for f, (lo, hi) in d.space.items():
             row[f"{f}_low"], row[f"{f}_high"] = lo, hi
