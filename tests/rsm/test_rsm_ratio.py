@@ -359,7 +359,7 @@ def test_a_space_searched_already_is_centred_on_the_optimum_and_costs_no_solve(t
     assert d1["optimum"]["actual"]["r_Q"] == pytest.approx(-8.5, abs=1e-6)
     # the rule would go back up to A: centred on -8.5 instead
     assert d1["next_space"]["r_Q"] == pytest.approx([-9.0, -8.0]) and not d1["final"]
-    assert "searched already" in d1["reasons"]["r_Q"] and "centred on the optimum" in d1["reason"]
+    assert "searched already" in d1["reasons"]["r_Q"] and "centred on the optimum instead" in d1["reason"]
     table, d2 = solve_search_iteration(tmp_path, "amm-cr", d1["next_space"], responses, cfg, 2,
                                        [tmp_path / "it0" / "fit", tmp_path / "it1" / "fit"], [a, b])
     assert (d2["n_solved"], d2["n_reused"]) == (0, 9) and len(pd.read_csv(tmp_path / "it2" / "ocp.csv")) == 0
@@ -372,11 +372,19 @@ def test_a_space_searched_already_is_centred_on_the_optimum_and_costs_no_solve(t
 
 
 def test_recentring_keeps_the_width_and_lands_on_the_old_levels():
-    space, back = {"r_Q": (-9.5, -8.5), "r_Mu": (-5.0, -3.0)}, {"r_Q": (-8.5, -7.5), "r_Mu": (-5.0, -3.0)}
-    new, why = ratio.recentred(space, back, {"r_Q": -8.46, "r_Mu": -3.7})
+    a, b = {"r_Q": (-8.5, -7.5), "r_Mu": (-5.0, -3.0)}, {"r_Q": (-9.5, -8.5), "r_Mu": (-5.0, -3.0)}
+    new, why = ratio.recentred(b, a, {"r_Q": -8.46, "r_Mu": -3.7}, [a, b])
     assert new == {"r_Q": (-9.0, -8.0), "r_Mu": (-5.0, -3.0)} and set(why) == {"r_Q"}  # -8.46 to the level -8.5
     assert ratio.same_space(new, {"r_Q": (-9.0 + 1e-12, -8.0), "r_Mu": (-5.0, -3.0)})
-    assert not ratio.same_space(new, back)
+    assert not ratio.same_space(new, a)
+    # factor by factor: r_Q goes back to bounds it had while r_Mu moves on (the default study's Forster search)
+    c = {"r_Q": (-9.5, -8.5), "r_Mu": (-8.0, -6.0)}
+    back = {"r_Q": (-8.5, -7.5), "r_Mu": (-9.0, -7.0)}
+    new, why = ratio.recentred(c, back, {"r_Q": -8.5, "r_Mu": -8.0}, [a, b, c])
+    assert new == {"r_Q": (-9.0, -8.0), "r_Mu": (-9.0, -7.0)} and set(why) == {"r_Q"}
+    # a move to new bounds is left alone
+    assert ratio.recentred(c, {"r_Q": (-10.5, -9.5), "r_Mu": (-8.0, -6.0)}, {"r_Q": -9.5, "r_Mu": -7.0}, [a, b, c]) \
+        == ({"r_Q": (-10.5, -9.5), "r_Mu": (-8.0, -6.0)}, {})
 
 
 def test_a_reused_point_whose_solve_failed_stays_excluded_with_its_status(tmp_path, no_figures):

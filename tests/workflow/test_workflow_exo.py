@@ -40,11 +40,29 @@ def test_the_artifacts(run):
     assert (out / "device_on_arm.png").stat().st_size > 10_000
 
 
+def test_the_opensim_model_holds_the_customised_device(run):
+    """model_with_device.osim: the subject's bodies, then the device's links carrying the customised device's
+    mass, and the cuts as constraints (OpenSim's own assembly of it is tests/export/test_osim_device.py)."""
+    import xml.etree.ElementTree as ET
+
+    from exomuscle.exo.definition import Device
+
+    out = run / "results" / "exo" / "tinyexo"
+    device = Device.from_json(out / "device.json")
+    model = ET.parse(out / "model_with_device.osim").getroot().find("Model")
+    bodies = {b.get("name"): b for b in model.find("BodySet/objects")}
+    links = [name for name in bodies if name.startswith("exo_")]
+    assert len(links) == len(device.links) and "thorax" in bodies and "humerus" in bodies
+    assert sum(float(bodies[n].find("mass").text) for n in links) == pytest.approx(device.mass, rel=1e-9)
+    assert [c.tag for c in model.find("ConstraintSet/objects")] == ["WeldConstraint", "WeldConstraint",
+                                                                     "PointConstraint"]
+
+
 def test_exact_reruns(run):
     assert planned(run, "exo", {}) == {}
     assert planned(run, "exo", {"exo": {"figure": {"frames_per_task": 3}}}) == {"exo_figure": 1, "exo": 1}
     jobs = planned(run, "exo", {"exo": {"customisation": {"p_dist": 2.0}}})
-    assert jobs == {"exo_customise": 1, "exo_braces": 1, "exo_figure": 1, "exo": 1}
+    assert jobs == {"exo_customise": 1, "exo_braces": 1, "exo_figure": 1, "exo_osim": 1, "exo": 1}
 
 
 SIZING = {"run": ["control", "elbow", "elbow_s1", "elbow_s2"], "n_intervals": 3, "codegen": False,

@@ -161,7 +161,7 @@ EXO_RESOURCES = sorted(str(p) for p in Path("resources/exo").glob("*.csv"))
 def exo_outputs():
     """The exoskeleton stage's artifacts (workflow/rules/exo.smk)."""
     return [f"{EXO_DIR}/{name}" for name in ("dimensions.csv", "loop_closure.csv", "distances.csv", "assembly.csv",
-                                             "braces.csv", "device_on_arm.png")]
+                                             "braces.csv", "device_on_arm.png", "model_with_device.osim")]
 
 
 def exo_in_all():

@@ -57,6 +57,34 @@ rule exo_braces:
         "../scripts/exo_braces.py"
 
 
+# The customised device on the subject for OpenSim 4.x (exomuscle.export.osim_device): the subject's bodies,
+# joints and muscles as rule export_osim writes them, the device's links with their masses, its joints, the
+# braces as WeldConstraints and the four-bar's ball cut as a PointConstraint. OpenSim 4.6 assembles it where the
+# loop closure does (tests/export/test_osim_device.py).
+rule exo_osim:
+    localrule: True
+    input:
+        model=lambda w: ocp_task_inputs(EXO["tasks"][0])["model"],
+        device=f"{EXO_DIR}/device.json",
+        resources=MUSCLE_RESOURCES,
+    output:
+        osim=f"{EXO_DIR}/model_with_device.osim",
+    params:
+        variant=config["muscles"]["variant"],
+        gravity_m_s2=config["dynamics"]["gravity_m_s2"],
+    log:
+        f"logs/{STUDY}/exo/osim.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/osim.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/exo_osim.py"
+
+
 rule exo_figure:
     input:
         unpack(exo_task_inputs),

@@ -22,8 +22,8 @@ A point is solved once per search. Solves are deterministic, so a design point a
 (the same ratios) takes that solve's responses (`reuse`). The space moves so that points fall on old ones:
 a shift is one decade, a whole number of level steps; a narrowed space halves around the optimum moved to the
 nearest half step (`narrowed`), so every other new level is an old one; and a space the update rule would go
-back to (the optimum on the bound two spaces share, where the study's rule alternates between them for ever) is
-centred on the optimum instead, on an old level (`recentred`), every point of it solved already.
+back to, factor by factor (the optimum on the bound two spaces share, where the study's rule alternates between
+them for ever), is centred on the optimum instead, on an old level (`recentred`).
 """
 from __future__ import annotations
 
@@ -148,27 +148,33 @@ def narrowed(space: Mapping[str, tuple[float, float]], optimum: Mapping[str, flo
 
 def same_space(a: Mapping[str, tuple[float, float]], b: Mapping[str, tuple[float, float]]) -> bool:
     """The same bounds for every factor (to 1e-9 decades)."""
-    return a.keys() == b.keys() and all(abs(a[f][i] - b[f][i]) < TOLERANCE_DECADES for f in a for i in (0, 1))
+    return a.keys() == b.keys() and all(_same(a[f], b[f]) for f in a)
 
 
 def recentred(space: Mapping[str, tuple[float, float]], new_space: Mapping[str, tuple[float, float]],
-              optimum: Mapping[str, float], levels: int = 3) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
-    """The space to search when the update rule would go back to one searched already: the optimum then sits
-    on the bound the two spaces share, and the rule would alternate between them for ever (the default study's
-    Forster search did, six iterations long). Each factor the rule moved is instead centred on the optimum, the
-    width kept, the centre on the nearest level of the old design, so that every level of the new design is one
-    of the two spaces' (all solved already). Returns that space and the reason per factor moved."""
+              optimum: Mapping[str, float], earlier: list[Mapping[str, tuple[float, float]]],
+              levels: int = 3) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
+    """The next space, with every factor the update rule moves back to bounds an earlier iteration searched
+    centred on the optimum instead. Such a factor's optimum sits on the bound its two spaces share, and the rule
+    would alternate between them for ever (the default study's Forster search did, for six iterations, while
+    its other factor moved). The width is kept and the centre is the nearest level of the old design, so every
+    level of the factor is one the two spaces have. Returns that space and the reason per factor re-centred."""
     out, reasons = {f: tuple(b) for f, b in new_space.items()}, {}
     for f, (low, high) in space.items():
-        if abs(new_space[f][0] - low) < TOLERANCE_DECADES and abs(new_space[f][1] - high) < TOLERANCE_DECADES:
+        moved = not _same(new_space[f], (low, high))
+        if not moved or not any(_same(new_space[f], seen[f]) for seen in earlier if f in seen):
             continue
         width = high - low
         centre = _snap(optimum[f], low, width / (levels - 1))
         out[f] = (centre - width / 2.0, centre + width / 2.0)
-        reasons[f] = (f"the update rule's next space for {f}, [{new_space[f][0]:.4g}, {new_space[f][1]:.4g}], was "
-                      f"searched already and the optimum {optimum[f]:.4g} sits on the bound it shares with "
-                      f"[{low:.4g}, {high:.4g}]: centred on it instead -> [{out[f][0]:.4g}, {out[f][1]:.4g}]")
+        reasons[f] = (f"the update rule moves {f} back to [{new_space[f][0]:.4g}, {new_space[f][1]:.4g}], "
+                      f"searched already: its optimum {optimum[f]:.4g} sits on the bound that space shares with "
+                      f"[{low:.4g}, {high:.4g}]; centred on it instead -> [{out[f][0]:.4g}, {out[f][1]:.4g}]")
     return out, reasons
+
+
+def _same(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    return abs(a[0] - b[0]) < TOLERANCE_DECADES and abs(a[1] - b[1]) < TOLERANCE_DECADES
 
 
 def reuse(design: pd.DataFrame, solved: pd.DataFrame, factors: tuple[str, ...]) -> pd.DataFrame:

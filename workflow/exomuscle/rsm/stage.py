@@ -300,9 +300,9 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                   earlier_spaces: list[dict] | None = None) -> dict:
     """Fit, optimise the desirability, apply the update rule; decision.json says what happens next. Returns the
     decision as written (its JSON mapping). The ratio parametrisation also takes its design's reused points
-    (`reused_csv`) and the spaces its earlier iterations searched (`earlier_spaces`): a next space among them
-    is re-centred on the optimum instead (ratio.recentred), and the search stops converged if that one was
-    searched too.
+    (`reused_csv`) and the spaces its earlier iterations searched (`earlier_spaces`): a factor the update rule
+    moves back to bounds searched already is centred on the optimum instead (ratio.recentred), and the search
+    stops converged if the space that gives was searched too.
 
     A failed solve (max_iter, a restoration failure, ...) is excluded from the fit and named in the decision
     (`excluded`: point -> status) and in design_responses.csv. Only when the runs left cannot determine the
@@ -353,10 +353,11 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                                                   levels)
             reasons = {**reasons, **narrowing}
             converged = not narrowing
-        elif any(ratio.same_space(new_space, seen) for seen in earlier_spaces or ()):
-            new_space, recentring = ratio.recentred(space, new_space, optimum.actual, levels)
+        else:
+            new_space, recentring = ratio.recentred(space, new_space, optimum.actual, [*(earlier_spaces or ()), space],
+                                                    levels)
             reasons = {**reasons, **recentring}
-            if any(ratio.same_space(new_space, seen) for seen in [*(earlier_spaces or ()), space]):
+            if recentring and any(ratio.same_space(new_space, seen) for seen in [*(earlier_spaces or ()), space]):
                 cycled = "the space centred on the optimum was searched too"
                 converged, new_space = True, dict(space)
     last = iteration + 1 >= rsm_cfg["max_iterations"]
@@ -364,7 +365,7 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     met = "".join(f"; {r} meets its target ({specs[r].target:g}) at every run: d = 1 everywhere"
                   for r in specs if specs[r].met)
     if cycled:
-        why = f"the update rule goes back to a searched space and {cycled}: the search has converged"
+        why = f"the update rule goes back to bounds searched already and {cycled}: the search has converged"
     elif converged:
         why = "no factor changes: the search has converged"
     elif breaches:
@@ -374,7 +375,7 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     elif narrowing:
         why = "the optimum sits inside the space: it narrows around it, next iteration"
     elif recentring:
-        why = "the update rule goes back to a searched space: centred on the optimum instead, next iteration"
+        why = "the update rule goes back to bounds searched already: centred on the optimum instead, next iteration"
     else:
         why = "a factor's optimum sits at a bound: next iteration"
     decision = Decision(
