@@ -72,8 +72,6 @@ def test_ratio_designs_and_their_weights(tmp_path):
     step2 = ratio.design_table("amm-cr", {"r_Q": (-8.0, -4.0), "r_Mu": (-12.0, -10.0)}, 5, P_T, 5)
     assert len(step2) == 13 and list(step2.columns[3:7]) == ["x_rQ", "x_rMu", "r_Q", "r_Mu"]
     assert np.log10(step2["p_Mu"] / step2["p_T"]).to_numpy() == pytest.approx(step2["r_Mu"].to_numpy())
-    assert ratio.solved_points("aom", 5) == 5 and ratio.solved_points("amm-wen", 5) == 9
-    assert stage.iteration_points("aom", CFG, "ratio") == 5 and stage.iteration_points("amm-fo", CFG, "ratio") == 9
     assert stage.ocp_design("ratio", "it2") == "rsm-ratio-it2" and stage.ocp_design("weights", "verify") == "rsm-verify"
     # what the OCP solves: the weights only
     paths = {k: str(tmp_path / f"{k}.{e}") for k, e in (("full", "csv"), ("ocp", "csv"), ("space", "json"))}

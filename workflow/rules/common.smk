@@ -306,10 +306,10 @@ def rsm_design_inputs(wildcards, parametrisation):
 def rsm_ratio_points(variant, design):
     """Points the ratio search's OCP design rsm-ratio-it<i> solves: its table's rows (written by the
     rsm_ratio_design checkpoint, which leaves out the points earlier iterations solved)."""
+    from exomuscle.ocp.records import read_design
+
     i = int(design.rsplit("it", 1)[1])
-    table = checkpoints.rsm_ratio_design.get(variant=variant, i=i).output.ocp
-    with open(table) as f:
-        return sum(1 for line in f if line.strip()) - 1
+    return len(read_design(checkpoints.rsm_ratio_design.get(variant=variant, i=i).output.ocp))
 
 
 def rsm_fit_inputs(wildcards):

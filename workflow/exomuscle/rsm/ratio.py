@@ -104,12 +104,6 @@ def design_table(variant: str, space: Mapping[str, tuple[float, float]], n_cente
     return table
 
 
-def solved_points(variant: str, levels: int) -> int:
-    """Points one iteration solves: the non-centre points and one centre point."""
-    coded = doe.line(levels, 1) if design_kind(variant) == "line" else doe.face_centred_ccd(len(factors_of(variant)), 1)
-    return len(coded)
-
-
 def levels_of(variant: str, levels: int) -> int:
     """Levels per factor of the variant's design: `levels` on step 1's line, 3 on step 2's face-centred design."""
     return levels if design_kind(variant) == "line" else 3

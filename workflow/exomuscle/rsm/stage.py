@@ -72,10 +72,10 @@ def solved_points(kind: str, k: int) -> int:
     return len(coded)
 
 
-def iteration_points(variant: str, rsm_cfg: dict, parametrisation: str = WEIGHTS) -> int:
-    """Points one iteration of a variant's search solves (known from its rsm_params before the design exists)."""
-    if parametrisation == ratio.NAME:
-        return ratio.solved_points(variant, rsm_cfg["ratio"].get("levels", 5))
+def iteration_points(variant: str, rsm_cfg: dict) -> int:
+    """Points one iteration of a variant's search in the study's parametrisation solves (known from its
+    rsm_params before the design exists; the ratio search's depend on its earlier iterations: rsm.smk reads
+    them from its design)."""
     return solved_points(design_kind(variant, rsm_cfg), len(factors_of(variant)))
 
 
@@ -128,12 +128,12 @@ def to_solve(table: pd.DataFrame) -> pd.Series:
     return table["replicate_of"].isna() & ~reused(table)
 
 
-def _with_reused(table: pd.DataFrame, reused: pd.DataFrame, exact: list[str]) -> pd.DataFrame:
+def _with_reused(table: pd.DataFrame, taken: pd.DataFrame, exact: list[str]) -> pd.DataFrame:
     """The design with `reused_from` ("it<j> point <p>", "" for a point to solve) and, on a reused point, the
     earlier point's exact factors and weights (they agree to 1e-9 decades; the table shows what was solved)."""
     out = table.copy()
     out.insert(out.columns.get_loc("replicate_of") + 1, "reused_from", "")
-    for _, row in reused.iterrows():
+    for _, row in taken.iterrows():
         at = out.index[out["point_id"] == row["point_id"]]
         out.loc[at, "reused_from"] = f"it{int(row['from_iteration'])} point {int(row['from_point'])}"
         out.loc[at, exact] = row[exact].to_numpy(dtype=float)
