@@ -42,6 +42,7 @@ rule all:
         emg_outputs(),
         exo_outputs() if exo_in_all() else [],
         exo_validation_outputs() if exo_validation_in_all() else [],
+        exo_misalignment_outputs() if exo_misalignment_in_all() else [],
         sizing_outputs() if exo_in_all() else [],
         report_figures(),
         published_outputs(),
@@ -112,3 +113,8 @@ rule exo:
 rule exo_validation:
     input:
         exo_validation_outputs(),
+
+
+rule exo_misalignment:
+    input:
+        exo_misalignment_outputs(),

@@ -224,6 +224,19 @@ exo:
              elbow_flexion: XH540-W270, pro_sup: XM430-W350}
     motor_weight: 1.0e-6
     codegen: true
+  misalignment:
+    enabled: false
+    tasks: []
+    costs: []
+    groups: [elbow, shoulder]
+    grid: lines
+    translation_mm: [0, 10, 20]
+    rotation_deg: [0, 5, 10]
+    axes:
+      elbow: {roles: [elbow_flexion], translation_direction: [0.0, 1.0, 0.0], rotation_axis: [0.0, 1.0, 0.0]}
+      shoulder: {roles: [shoulder_abduction, shoulder_flexion], translation_direction: [0.0, 1.0, 0.0],
+                 rotation_axis: [1.0, 0.0, 0.0]}
+    codegen: true
   sizing:
     enabled: false
     run: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]

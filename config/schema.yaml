@@ -1224,6 +1224,75 @@ properties:
             description: "Compile the validation NLP's point functions to C (shared compile cache), as every other OCP job; false evaluates them in CasADi's virtual machine. With the device the compile is long: the tiny study's point Hessian took 631 s at -O0 (its -Og build ran out of its 6 s CPU budget) on 2 cores shared by other jobs, once per cost and subject."
             type: boolean
             default: true
+      misalignment:
+        description: "The study's misalignment hypothesis tested (beyond chapter 5.4; exomuscle.exo.misalignment): the validation's device with one group of its motorised axes moved off the anatomical axes they assist, each offset solved like the validation (its motors, motor_weight and weights) for each of `tasks` and `costs`, one job per (offset, task, cost) in results/exo/<study>/misalignment/<axis>/<offset>/<task>/<cost>/; the aligned point is the validation's own solve. results/exo/<study>/misalignment.csv, misalignment_vs_thesis.csv and results/figures/<study>/exo/misalignment.png. Target `snakemake exo_misalignment`."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled:
+            description: Put the sweep in the default target with the validation (exo.validation.enabled). Off by default - every offset costs one solve with the device per task and cost, 2-14 min each on 2 cores.
+            type: boolean
+            default: false
+          tasks:
+            description: The tasks swept, among exo.tasks; empty for all of exo.tasks.
+            type: array
+            items: {type: string, enum: [efe, es, zc, ar]}
+            uniqueItems: true
+            default: []
+          costs:
+            description: The muscle costs swept; empty for exo.validation.costs. Each needs amm-<cost> in forces.variants (its no-device reference).
+            type: array
+            items: {type: string, enum: [cr, fo, wen]}
+            uniqueItems: true
+            default: []
+          groups:
+            description: The axis groups swept (names of `axes`), in this order.
+            type: array
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: [elbow, shoulder]
+          grid:
+            description: "lines - the translations at zero rotation, then the rotations at zero translation; grid - every (translation, rotation) pair."
+            type: string
+            enum: [lines, grid]
+            default: lines
+          translation_mm:
+            description: Translations of the group's axes (mm, along translation_direction); 0 is the aligned device.
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 1
+            default: [0, 10, 20]
+          rotation_deg:
+            description: Rotations of the group's axes (degrees, about rotation_axis, about each axis' anatomical pivot).
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 1
+            default: [0, 5, 10]
+          axes:
+            description: "The axis groups swept, by name (a folder name): roles (motorised axes moved together - elbow_flexion, pro_sup, shoulder_abduction, shoulder_flexion; the four-bar moves as a whole), translation_direction and rotation_axis (3-vectors in the thorax frame at the reference assembly, normalised). The defaults keep every passive joint in range on the default study's ES, ZC and AR at 20 mm and at 10 degrees (misalignment/<axis>/<offset>/assembly.csv says where an offset does not)."
+            type: object
+            minProperties: 1
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [roles, translation_direction, rotation_axis]
+              properties:
+                roles:
+                  type: array
+                  items: {type: string, enum: [shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup]}
+                  minItems: 1
+                  uniqueItems: true
+                translation_direction: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+                rotation_axis: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+            default:
+              elbow: {roles: [elbow_flexion], translation_direction: [0.0, 1.0, 0.0], rotation_axis: [0.0, 1.0, 0.0]}
+              shoulder: {roles: [shoulder_abduction, shoulder_flexion], translation_direction: [0.0, 1.0, 0.0], rotation_axis: [1.0, 0.0, 0.0]}
+          codegen:
+            description: "Compile each sweep solve's point functions to C, as exo.validation.codegen. Every offset is a new device and compiles anew, and still pays - on the default study's ES with Crowninshield (benchmarks/exo_validation.py) a compiled solve took 108 s to build and 50 s to solve, one in CasADi's virtual machine 36 s and 399 s."
+            type: boolean
+            default: true
       sizing:
         description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing*): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
         type: object

@@ -1,25 +1,30 @@
 """The exoskeleton's validation end to end on a tiny config (snakemake exo_validation): ES with Crowninshield's cost
 at the study's weights, with and without the customised device, its table (Tables 5.2-5.3 beside the study's), its
 figure, and its partial reruns (the motor weight reruns the validation solve and what follows, not the
-functional-task solve nor Table 5.2's inverse dynamics)."""
+functional-task solve nor Table 5.2's inverse dynamics). Then the misalignment sweep on it (snakemake
+exo_misalignment): the elbow axis 20 mm and 10° off, its table, figure and reruns (a new offset solves that offset
+alone)."""
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from exomuscle.muscles.definition import MUSCLES
-from workflow_copy import planned, run_tiny
+from workflow_copy import planned, run_tiny, snakemake
 
 pytestmark = pytest.mark.slow
 TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
         "forces": {"weights": "study", "variants": ["amm-cr"]},
         "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
-                "validation": {"enabled": True, "costs": ["cr"], "codegen": False}}}
+                "validation": {"enabled": True, "costs": ["cr"], "codegen": False},
+                "misalignment": {"groups": ["elbow"], "translation_mm": [0, 20], "rotation_deg": [0, 10]}}}
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory) -> Path:
-    return run_tiny(tmp_path_factory.mktemp("workflow_exo_validation"), TINY, "exo_validation")
+    work = run_tiny(tmp_path_factory.mktemp("workflow_exo_validation"), TINY, "exo_validation")
+    snakemake(work, "exo_misalignment", "--configfile", "tiny.yaml")
+    return work
 
 
 def test_the_artifacts(run):
@@ -53,3 +58,30 @@ def test_exact_reruns(run):
     assert jobs == {"exo_validation_solve": 1, "exo_validation_table": 1, "exo_validation_figure": 1,
                     "exo_validation": 1}
     assert planned(run, "exo_validation", {"report": {"dpi": 100}}).get("exo_validation_solve") is None
+
+
+def test_the_misalignment_sweep(run):
+    out = run / "results" / "exo" / "tinyexoval"
+    table = pd.read_csv(out / "misalignment.csv")
+    assert list(zip(table["axis"], table["offset"])) == [("aligned", "aligned"), ("elbow", "t20_r0"),
+                                                         ("elbow", "t0_r10")]
+    assert (table["task"] == "es").all() and (table["cost"] == "cr").all() and table["success"].all()
+    validation = pd.read_csv(out / "validation.csv").iloc[0]
+    aligned, moved = table.iloc[0], table.iloc[1]
+    assert aligned["c_pct"] == pytest.approx(validation["c_pct"], rel=1e-12)  # the validation's own solve
+    assert aligned["spurious_torque_rms_nm"] < 1e-6
+    assert moved["offset_mm"] == 20 and moved["offset_deg"] == 0 and moved["line"] == "translation"
+    assert moved["brace_force_rms_n"] != pytest.approx(aligned["brace_force_rms_n"], rel=1e-6)
+    for offset in ("t20_r0", "t0_r10"):
+        assembly = pd.read_csv(out / "misalignment" / "elbow" / offset / "assembly.csv")
+        assert assembly["max_residual"].max() < 1e-9 and (assembly["frames_out_of_range"] == 0).all()
+    vs = pd.read_csv(out / "misalignment_vs_thesis.csv")
+    assert set(vs["line"]) == {"translation", "rotation"} and (vs["thesis_c_pct"] == 7.0).all()
+    assert (run / "results" / "figures" / "tinyexoval" / "exo" / "misalignment.png").stat().st_size > 10_000
+
+
+def test_a_new_offset_solves_that_offset_alone(run):
+    assert planned(run, "exo_misalignment", {}) == {}
+    jobs = planned(run, "exo_misalignment", {"exo": {"misalignment": {"translation_mm": [0, 10, 20]}}})
+    assert jobs == {"exo_misaligned_device": 1, "exo_misalignment_solve": 1, "exo_misalignment_table": 1,
+                    "exo_misalignment_figure": 1, "exo_misalignment": 1}

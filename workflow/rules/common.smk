@@ -515,6 +515,53 @@ def exo_validation_in_all():
     return exo_in_all() and EXO_VAL["enabled"] and FORCES["enabled"]
 
 
+# --- the misalignment sweep (exo_validation.smk): the validation's device with its axes moved off the user's ------
+EXO_MIS = EXO["misalignment"]
+EXO_MIS_DIR = f"{EXO_DIR}/misalignment"
+
+
+def exo_misalignment_cases():
+    """[(point, task, cost)] of the sweep (exomuscle.exo.misalignment.sweep_points), tasks and costs checked: the
+    tasks among exo.tasks (one customised device), the costs with their no-device reference in forces.variants."""
+    from exomuscle.exo.misalignment import sweep_points
+
+    tasks = EXO_MIS["tasks"] or EXO["tasks"]
+    costs = EXO_MIS["costs"] or EXO_VAL_COSTS
+    stray = [t for t in tasks if t not in EXO["tasks"]]
+    if stray:
+        raise ValueError(f"exo.misalignment.tasks: {', '.join(stray)} not in exo.tasks ({', '.join(EXO['tasks'])}), "
+                         f"over which the device was customised")
+    missing = [c for c in costs if vocab.variant_of("amm", c) not in FORCES["variants"]]
+    if missing:
+        raise ValueError(f"exo.misalignment.costs: {', '.join(missing)} need amm-<cost> in forces.variants "
+                         f"(the functional-task solve without the device), which lists {', '.join(FORCES['variants'])}")
+    exo_task_inputs()
+    return [(p, t, c) for p in sweep_points(EXO_MIS) for t in tasks for c in costs]
+
+
+def exo_misalignment_solve(point, task, cost):
+    """A sweep point's solve folder: the aligned point is the validation's own solve."""
+    if point.axis == "aligned":
+        return f"{EXO_VAL_DIR}/{task}/{cost}"
+    return f"{EXO_MIS_DIR}/{point.axis}/{point.name}/{task}/{cost}"
+
+
+def exo_misalignment_outputs():
+    return [f"{EXO_DIR}/misalignment.csv", f"{EXO_DIR}/misalignment_vs_thesis.csv", f"{FIG}/exo/misalignment.png"]
+
+
+def exo_misalignment_in_all():
+    return exo_validation_in_all() and EXO_MIS["enabled"]
+
+
+def exo_validation_params():
+    """What a solve with the device reads beyond the OCP build (validation and sweep alike)."""
+    return {**ocp_build_params(), "weights": FORCES["weights"], "motors": EXO_VAL["motors"],
+            "motor_weight": EXO_VAL["motor_weight"],
+            "study_weights": lambda w: config["ocp"]["study_weights"][vocab.variant_of("amm", w.cost)]
+            if FORCES["weights"] == "study" else None}
+
+
 # --- the reproduction summary: the report's landing page, summary.md and summary.csv ----------------------
 REPORT_DIR = f"results/report/{STUDY}"
 # The study's figure each of ours stands beside (tasks: E.FE's is 4.10, ES/ZC/AR 4.12-4.14; 4.11 the wrist paths).

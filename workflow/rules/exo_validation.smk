@@ -1,7 +1,9 @@
 # The exoskeleton's validation with muscles (chapter 5.2-5.3): the user's torques from inverse dynamics without and
 # with the customised device (Table 5.2, no muscles), one arm-and-muscles solve with the device per (task, cost) at
 # the functional-task stage's weights, Tables 5.2-5.3 beside the study's, one figure per task (Figures 5.5-5.7).
-# EXO_VAL, EXO_VAL_DIR and the input functions are in common.smk.
+# Then the misalignment sweep (exomuscle.exo.misalignment): the same device with the elbow's or the shoulder
+# module's axes moved off the user's, one solve per (offset, task, cost), the aligned point being the validation's
+# own solve. EXO_VAL, EXO_MIS and the input functions are in common.smk.
 
 
 rule exo_validation_id:
@@ -36,12 +38,7 @@ rule exo_validation_solve:
     output:
         solve=directory(f"{EXO_VAL_DIR}/{{task}}/{{cost}}"),
     params:
-        **ocp_build_params(),
-        weights=FORCES["weights"],
-        study_weights=lambda w: config["ocp"]["study_weights"][vocab.variant_of("amm", w.cost)]
-        if FORCES["weights"] == "study" else None,
-        motors=EXO_VAL["motors"],
-        motor_weight=EXO_VAL["motor_weight"],
+        **exo_validation_params(),
         codegen=EXO_VAL["codegen"],
     wildcard_constraints:
         task=vocab.wildcard(vocab.TASKS),
@@ -108,3 +105,105 @@ rule exo_validation_figure:
         runtime=5,
     script:
         "../scripts/exo_validation_figure.py"
+
+
+rule exo_misaligned_device:
+    input:
+        unpack(exo_task_inputs),
+        device=f"{EXO_DIR}/device.json",
+    output:
+        device=f"{EXO_MIS_DIR}/{{axis}}/{{offset}}/device.json",
+        assembly=f"{EXO_MIS_DIR}/{{axis}}/{{offset}}/assembly.csv",
+    params:
+        tasks=EXO["tasks"],
+        axis=lambda w: EXO_MIS["axes"][w.axis],
+        lab_up_axis=config["recordings"]["lab_up_axis"],
+        gravity=config["dynamics"]["gravity_m_s2"],
+    wildcard_constraints:
+        offset=r"t[0-9p]+_r[0-9p]+",
+    threads: 1
+    log:
+        f"logs/{STUDY}/exo/misalignment/{{axis}}_{{offset}}_device.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/misalignment/{{axis}}_{{offset}}_device.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/exo_misaligned_device.py"
+
+
+rule exo_misalignment_solve:
+    input:
+        unpack(lambda w: {**exo_validation_solve_inputs(w), "device": f"{EXO_MIS_DIR}/{w.axis}/{w.offset}/device.json"}),
+        resources=MUSCLE_RESOURCES + EXO_RESOURCES,
+    output:
+        solve=directory(f"{EXO_MIS_DIR}/{{axis}}/{{offset}}/{{task}}/{{cost}}"),
+    params:
+        **exo_validation_params(),
+        codegen=EXO_MIS["codegen"],
+    wildcard_constraints:
+        offset=r"t[0-9p]+_r[0-9p]+",
+        task=vocab.wildcard(vocab.TASKS),
+        cost=vocab.wildcard(vocab.COSTS),
+    threads: 1
+    log:
+        f"logs/{STUDY}/exo/misalignment/{{axis}}_{{offset}}_{{task}}_{{cost}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/misalignment/{{axis}}_{{offset}}_{{task}}_{{cost}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=4000,
+        runtime=120,
+    script:
+        "../scripts/exo_validation_solve.py"
+
+
+rule exo_misalignment_table:
+    localrule: True
+    input:
+        solves=lambda w: [exo_misalignment_solve(p, t, c) for p, t, c in exo_misalignment_cases()],
+        references=lambda w: [f"{TASKS_DIR}/{t}/amm-{c}" for _, t, c in exo_misalignment_cases()],
+        thesis="resources/thesis/thesis_table_5_2_5_3.csv",
+    output:
+        table=f"{EXO_DIR}/misalignment.csv",
+        thesis=f"{EXO_DIR}/misalignment_vs_thesis.csv",
+    params:
+        cases=lambda w: [[p.axis, p.name, t, c] for p, t, c in exo_misalignment_cases()],
+    log:
+        f"logs/{STUDY}/exo/misalignment/table.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/misalignment/table.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=500,
+        runtime=5,
+    script:
+        "../scripts/exo_misalignment_table.py"
+
+
+rule exo_misalignment_figure:
+    localrule: True
+    input:
+        table=f"{EXO_DIR}/misalignment.csv",
+        thesis="resources/thesis/thesis_table_5_2_5_3.csv",
+    output:
+        figure=report(f"{FIG}/exo/misalignment.png", caption="../report/exo_misalignment.rst",
+                      category="Exoskeleton", subcategory="misalignment"),
+    params:
+        report=config["report"],
+    log:
+        f"logs/{STUDY}/exo/misalignment/figure.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/misalignment/figure.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    script:
+        "../scripts/exo_misalignment_figure.py"

@@ -1,0 +1,69 @@
+"""The misalignment sweep against the offset: one column per line of the sweep (an axis group's translation, its
+rotation), one row per measure (C with the study's value dashed, Σ rRMS_FM with its no-device value dotted, the
+antagonist share, the forearm motors' spurious torque, the braces' RMS force); one colour per cost, one marker per
+task; a failed solve is drawn hollow, so it is seen and not read as a result."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from exomuscle.exo.misalignment import ZERO  # noqa: E402
+from exomuscle.ocp.figures import COST_COLOURS  # noqa: E402
+
+MEASURES = (("c_pct", "C (%)", "thesis"), ("sum_rrms_fm_pct", "Σ rRMS_FM (%)", "sum_rrms_fm_without_pct"),
+            ("cocontraction", "antagonist share (%)", "cocontraction_without"),
+            ("spurious_torque_rms_nm", "spurious torque RMS (N·m)", None),
+            ("brace_force_rms_n", "brace force RMS (N)", None))
+MARKERS = "os^Dv"
+
+
+def _lines(table: pd.DataFrame) -> list[tuple[str, str, str]]:
+    out = []
+    for axis in dict.fromkeys(table.loc[table["axis"] != ZERO, "axis"]):
+        for line, column in (("translation", "offset_mm"), ("rotation", "offset_deg")):
+            if ((table["axis"] == axis) & (table["line"] == line)).any():
+                out.append((axis, line, column))
+    return out
+
+
+def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi: int = 120) -> None:
+    lines = _lines(table)
+    if not lines:
+        raise ValueError("misalignment figure: the sweep has no offset besides the aligned device")
+    tasks = list(dict.fromkeys(table["task"]))
+    study = thesis.set_index(["task", "cost"])["c_pct"]
+    fig, axes = plt.subplots(len(MEASURES), len(lines), figsize=(3.6 * len(lines), 2.4 * len(MEASURES)),
+                             squeeze=False, sharex="col")
+    aligned = table[table["axis"] == ZERO]
+    for j, (axis, line, column) in enumerate(lines):
+        on = pd.concat([aligned.assign(**{column: 0.0}), table[(table["axis"] == axis) & (table["line"] == line)]])
+        for (task, cost), g in on.groupby(["task", "cost"], sort=False):
+            g = g.sort_values(column)
+            colour, marker = COST_COLOURS.get(f"amm-{cost}"), MARKERS[tasks.index(task) % len(MARKERS)]
+            ok = g["success"].astype(bool)
+            for i, (measure, label, reference) in enumerate(MEASURES):
+                ax = axes[i, j]
+                ax.plot(g[column], g[measure], "-", color=colour, lw=1.0, marker=marker, ms=4,
+                        label=f"{cost} {task}" if i == 0 else None)
+                ax.plot(g.loc[~ok, column], g.loc[~ok, measure], linestyle="none", marker=marker, ms=7,
+                        mfc="none", mec="red")
+                if reference == "thesis" and (task, cost) in study.index:
+                    ax.axhline(study[(task, cost)], color=colour, ls="--", lw=0.7)
+                elif reference:
+                    ax.axhline(float(g[reference].iloc[0]), color=colour, ls=":", lw=0.7)
+                if j == 0:
+                    ax.set_ylabel(label, fontsize=8)
+        axes[0, j].set_title(f"{axis}: {line}", fontsize=9)
+        axes[-1, j].set_xlabel("offset (mm)" if column == "offset_mm" else "offset (°)")
+    axes[0, 0].legend(fontsize=6)
+    fig.suptitle("device axes off the anatomical axes (dashed: the study's C; dotted: without the device; "
+                 "red rings: solve not converged)", fontsize=8)
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
