@@ -1200,7 +1200,7 @@ properties:
         default: {}
         properties:
           enabled:
-            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default - its nine solves with the device take 2-14 min each on 2 cores (benchmarks/exo_validation.py) and the misalignment sweep is not built yet; run `snakemake exo_validation` or set it true.
+            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default - its nine solves with the device take minutes each (ES with Crowninshield - 108 s to build, compile included, and 50 s to solve; benchmarks/exo_validation.py); run `snakemake exo_validation` or set it true.
             type: boolean
             default: false
           costs:

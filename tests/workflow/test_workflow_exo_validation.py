@@ -17,7 +17,8 @@ TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
         "forces": {"weights": "study", "variants": ["amm-cr"]},
         "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
                 "validation": {"enabled": True, "costs": ["cr"], "codegen": False},
-                "misalignment": {"groups": ["elbow"], "translation_mm": [0, 20], "rotation_deg": [0, 10]}}}
+                "misalignment": {"groups": ["elbow"], "translation_mm": [0, 20], "rotation_deg": [0, 10],
+                                 "codegen": False}}}
 
 
 @pytest.fixture(scope="module")

@@ -546,6 +546,12 @@ def exo_misalignment_solve(point, task, cost):
     return f"{EXO_MIS_DIR}/{point.axis}/{point.name}/{task}/{cost}"
 
 
+def exo_misalignment_solve_inputs(wildcards):
+    """A sweep solve's inputs: the validation solve's, with the offset's device in place of the customised one."""
+    return {**exo_validation_solve_inputs(wildcards),
+            "device": f"{EXO_MIS_DIR}/{wildcards.axis}/{wildcards.offset}/device.json"}
+
+
 def exo_misalignment_outputs():
     return [f"{EXO_DIR}/misalignment.csv", f"{EXO_DIR}/misalignment_vs_thesis.csv", f"{FIG}/exo/misalignment.png"]
 
@@ -603,5 +609,7 @@ def summary_figures():
     if exo_validation_in_all():
         f += [(5, f"{FIG}/exo/validation_{t}.png", VALIDATION_FIGURES.get(t, ""), "exo_validation")
               for t in EXO["tasks"]]
+    if exo_misalignment_in_all():
+        f.append((5, f"{FIG}/exo/misalignment.png", "", "exo_misalignment"))
     return [{"chapter": c, "path": p, "study_counterpart": s, "caption": f"workflow/report/{r}.rst"}
             for c, p, s, r in f]

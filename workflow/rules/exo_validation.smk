@@ -137,7 +137,7 @@ rule exo_misaligned_device:
 
 rule exo_misalignment_solve:
     input:
-        unpack(lambda w: {**exo_validation_solve_inputs(w), "device": f"{EXO_MIS_DIR}/{w.axis}/{w.offset}/device.json"}),
+        unpack(exo_misalignment_solve_inputs),
         resources=MUSCLE_RESOURCES + EXO_RESOURCES,
     output:
         solve=directory(f"{EXO_MIS_DIR}/{{axis}}/{{offset}}/{{task}}/{{cost}}"),
