@@ -1275,17 +1275,29 @@ properties:
             type: object
             minProperties: 1
             additionalProperties:
+              description: One axis group - the motorised axes it moves and the direction and axis of its offsets.
               type: object
               additionalProperties: false
               required: [roles, translation_direction, rotation_axis]
               properties:
                 roles:
+                  description: The motorised axes moved together by the same offset.
                   type: array
                   items: {type: string, enum: [shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup]}
                   minItems: 1
                   uniqueItems: true
-                translation_direction: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
-                rotation_axis: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+                translation_direction:
+                  description: Direction of the translation (thorax frame at the reference assembly; any non-zero length).
+                  type: array
+                  items: {type: number}
+                  minItems: 3
+                  maxItems: 3
+                rotation_axis:
+                  description: Axis of the rotation (thorax frame at the reference assembly; any non-zero length), about each moved axis' anatomical pivot.
+                  type: array
+                  items: {type: number}
+                  minItems: 3
+                  maxItems: 3
             default:
               elbow: {roles: [elbow_flexion], translation_direction: [0.0, 1.0, 0.0], rotation_axis: [0.0, 1.0, 0.0]}
               shoulder: {roles: [shoulder_abduction, shoulder_flexion], translation_direction: [0.0, 1.0, 0.0], rotation_axis: [1.0, 0.0, 0.0]}
