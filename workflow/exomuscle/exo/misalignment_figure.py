@@ -1,7 +1,8 @@
 """The misalignment sweep against the offset: one column per line of the sweep (an axis group's translation, its
 rotation), one row per measure (C with the study's value dashed, Σ rRMS_FM with its no-device value dotted, the
-antagonist share, the forearm motors' spurious torque, the braces' RMS force); one colour per cost, one marker per
-task; a failed solve is drawn hollow, so it is seen and not read as a result."""
+antagonist share (left out where the forces have vanished), the forearm motors' spurious torque, the braces' RMS
+force), every axis from zero; one colour per cost, one marker per task; a failed solve is ringed in red, so it is
+seen and not read as a result."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -10,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from exomuscle.exo.misalignment import ZERO  # noqa: E402
@@ -19,6 +21,11 @@ MEASURES = (("c_pct", "C (%)", "thesis"), ("sum_rrms_fm_pct", "Σ rRMS_FM (%)", 
             ("cocontraction", "antagonist share (%)", "cocontraction_without"),
             ("spurious_torque_rms_nm", "spurious torque RMS (N·m)", None),
             ("brace_force_rms_n", "brace force RMS (N)", None))
+# Every measure is drawn from 0, with at least this span: the aligned device's spurious torques are solver noise
+# (1e-15-1e-12 N·m), and brace forces that move by a milli-newton would look like a trend on an autoscaled axis.
+MIN_SPAN = {"spurious_torque_rms_nm": 1e-2}
+# The antagonist share of forces that have all but vanished is a ratio of noise: not drawn below this Σ rRMS_FM (%).
+SHARE_UNDEFINED_BELOW_PCT = 1e-3
 MARKERS = "os^Dv"
 
 
@@ -48,7 +55,9 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
             ok = g["success"].astype(bool)
             for i, (measure, label, reference) in enumerate(MEASURES):
                 ax = axes[i, j]
-                ax.plot(g[column], g[measure], "-", color=colour, lw=1.0, marker=marker, ms=4,
+                y = g[measure].where(g["sum_rrms_fm_pct"] >= SHARE_UNDEFINED_BELOW_PCT) \
+                    if measure == "cocontraction" else g[measure]
+                ax.plot(g[column], y, "-", color=colour, lw=1.0, marker=marker, ms=4,
                         label=f"{cost} {task}" if i == 0 else None)
                 ax.plot(g.loc[~ok, column], g.loc[~ok, measure], linestyle="none", marker=marker, ms=7,
                         mfc="none", mec="red")
@@ -58,6 +67,9 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
                     ax.axhline(float(g[reference].iloc[0]), color=colour, ls=":", lw=0.7)
                 if j == 0:
                     ax.set_ylabel(label, fontsize=8)
+        for i, (measure, _, _) in enumerate(MEASURES):
+            top = axes[i, j].dataLim.y1
+            axes[i, j].set_ylim(0.0, max(1.1 * top if np.isfinite(top) else 0.0, MIN_SPAN.get(measure, 0.0), 1e-12))
         axes[0, j].set_title(f"{axis}: {line}", fontsize=9)
         axes[-1, j].set_xlabel("offset (mm)" if column == "offset_mm" else "offset (°)")
     axes[0, 0].legend(fontsize=6)
