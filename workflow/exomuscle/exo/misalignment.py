@@ -7,7 +7,8 @@ offsets each solved like the validation (exo.validation), and what the muscles d
   exo.alignment. Zero offset is the validation's own device: its solves are the sweep's first point.
 - "lines" sweeps the translation at zero rotation and the rotation at zero translation; "grid" every pair.
 - misalignment.csv: one row per (axis group, offset, task, cost) with C (Eq. 5.7), Σ rRMS_FM, the antagonist
-  share, the forearm motors' spurious torques and the braces' RMS force; misalignment_vs_thesis.csv: along each
+  share, the forearm motors' spurious torques and the braces' RMS force (brace_force_rms_n: the root sum of
+  squares of each brace's RMS force, which are beside it); misalignment_vs_thesis.csv: along each
   line, the offset at which C reaches the study's value (linear interpolation between swept points), if it does.
 """
 from __future__ import annotations
