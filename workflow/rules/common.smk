@@ -489,15 +489,19 @@ EXO_VAL_DIR = f"{EXO_DIR}/validation"
 EXO_VAL_COSTS = list(EXO_VAL["costs"])
 
 
-def exo_validation_costs():
-    """validation.costs, each with its no-device reference among forces.variants (a clear error naming the keys;
-    checked only when a validation job is planned)."""
-    missing = [c for c in EXO_VAL_COSTS if vocab.variant_of("amm", c) not in FORCES["variants"]]
+def costs_with_references(costs, key):
+    """`costs`, each with its no-device reference among forces.variants (a clear error naming `key`; checked only
+    when a job with the device is planned)."""
+    missing = [c for c in costs if vocab.variant_of("amm", c) not in FORCES["variants"]]
     if missing:
-        raise ValueError(f"exo.validation.costs: {', '.join(missing)} need amm-<cost> in forces.variants "
+        raise ValueError(f"{key}: {', '.join(missing)} need amm-<cost> in forces.variants "
                          f"(the functional-task solve without the device), which lists {', '.join(FORCES['variants'])}")
     exo_task_inputs()  # exo.tasks must be the study's
-    return EXO_VAL_COSTS
+    return list(costs)
+
+
+def exo_validation_costs():
+    return costs_with_references(EXO_VAL_COSTS, "exo.validation.costs")
 
 
 def exo_validation_solve_inputs(wildcards):
@@ -526,22 +530,19 @@ def exo_misalignment_cases():
     from exomuscle.exo.misalignment import sweep_points
 
     tasks = EXO_MIS["tasks"] or EXO["tasks"]
-    costs = EXO_MIS["costs"] or EXO_VAL_COSTS
     stray = [t for t in tasks if t not in EXO["tasks"]]
     if stray:
         raise ValueError(f"exo.misalignment.tasks: {', '.join(stray)} not in exo.tasks ({', '.join(EXO['tasks'])}), "
                          f"over which the device was customised")
-    missing = [c for c in costs if vocab.variant_of("amm", c) not in FORCES["variants"]]
-    if missing:
-        raise ValueError(f"exo.misalignment.costs: {', '.join(missing)} need amm-<cost> in forces.variants "
-                         f"(the functional-task solve without the device), which lists {', '.join(FORCES['variants'])}")
-    exo_task_inputs()
+    costs = costs_with_references(EXO_MIS["costs"] or EXO_VAL_COSTS, "exo.misalignment.costs")
     return [(p, t, c) for p in sweep_points(EXO_MIS) for t in tasks for c in costs]
 
 
 def exo_misalignment_solve(point, task, cost):
     """A sweep point's solve folder: the aligned point is the validation's own solve."""
-    if point.axis == "aligned":
+    from exomuscle.exo.misalignment import ZERO
+
+    if point.axis == ZERO:
         return f"{EXO_VAL_DIR}/{task}/{cost}"
     return f"{EXO_MIS_DIR}/{point.axis}/{point.name}/{task}/{cost}"
 

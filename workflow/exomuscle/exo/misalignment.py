@@ -13,7 +13,6 @@ offsets each solved like the validation (exo.validation), and what the muscles d
 """
 from __future__ import annotations
 
-import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -163,32 +162,18 @@ def write_misaligned_device(device_json: str, tasks: dict, point: SweepPoint, ax
     return table
 
 
-def _stats(folder) -> dict:
-    return json.loads((Path(folder) / "stats.json").read_text())
-
-
 def misalignment_row(point: SweepPoint, task: str, cost: str, solve: str, reference: str) -> dict:
-    """One (offset, task, cost): its solve with the device against the functional-task solve without it."""
-    from exomuscle.exo.validation import rms, user_torque_ratio_pct
-    from exomuscle.muscles.definition import MUSCLES
+    """One (offset, task, cost): the validation's figures of its solve with the device against the functional-task
+    solve without it (validation_table.device_effect), under the names of the issue's table."""
+    from exomuscle.exo.validation_table import device_effect
 
-    s, r = _stats(solve), _stats(reference)
-    with_, without = (pd.read_csv(Path(f) / "elbow_moments.csv")["net"] for f in (solve, reference))
-    braces = s["brace_force_rms_n"]
-    row = {"axis": point.axis, "line": point.line, "offset": point.name, "offset_mm": point.translation_mm,
-           "offset_deg": point.rotation_deg, "task": task, "cost": cost, "status": s["status"],
-           "success": s["success"], "iter": s["iter"], "c_pct": user_torque_ratio_pct(with_, without),
-           "rms_qm_elbow_with_nm": rms(with_), "rms_qm_elbow_without_nm": rms(without),
-           "sum_rrms_fm_pct": sum(s["rrms_fm_pct"][m] for m in MUSCLES),
-           "sum_rrms_fm_without_pct": sum(r["rrms_fm_pct"][m] for m in MUSCLES),
-           "cocontraction": s["cocontraction"]["antagonist_share_pct"],
-           "cocontraction_without": r["cocontraction"]["antagonist_share_pct"],
-           "spurious_torque_rms_nm": s["spurious_torque_rms_nm"],
-           "brace_force_rms_n": float(np.sqrt(sum(v**2 for v in braces.values()))),
-           **{f"{b}_force_rms_n": v for b, v in sorted(braces.items())},
-           **{f"{b}_moment_rms_nm": v for b, v in sorted(s["brace_moment_rms_nm"].items())},
-           "elbow_motor_torque_rms_nm": s["elbow_motor_torque_rms_nm"], "rmse_traj_mm": s["rmse_traj_mm"]}
-    return row
+    effect = device_effect(solve, reference)
+    braces = [effect[k] for k in effect if k.endswith("_force_rms_n")]  # one per brace
+    return {"axis": point.axis, "line": point.line, "offset": point.name, "offset_mm": point.translation_mm,
+            "offset_deg": point.rotation_deg, "task": task, "cost": cost,
+            "sum_rrms_fm_pct": effect["sum_rrms_fm_with_pct"], "cocontraction": effect["antagonist_share_with_pct"],
+            "cocontraction_without": effect["antagonist_share_without_pct"],
+            "brace_force_rms_n": float(np.sqrt(np.sum(np.square(braces)))), **effect}
 
 
 def misalignment_table(cases: list[dict], out_csv: str) -> pd.DataFrame:

@@ -28,15 +28,14 @@ def inverse_dynamics_row(table: pd.DataFrame, coordinate: str = ELBOW) -> dict:
             "variation_pct": 100.0 * (with_ - without) / without}
 
 
-def validation_row(task: str, cost: str, solve: str, reference: str, id_csv: str) -> dict:
-    """One (task, cost): the validation solve's folder, the functional-task solve's (no device) and Table 5.2's
-    series of the task."""
+def device_effect(solve: str, reference: str) -> dict:
+    """What the device does to the muscles in one (task, cost): a solve's folder with the device against the
+    functional-task solve's without it. The validation table and the misalignment sweep both tabulate these."""
     s, r = _stats(solve), _stats(reference)
     m_with = pd.read_csv(Path(solve) / "elbow_moments.csv")["net"]
     m_without = pd.read_csv(Path(reference) / "elbow_moments.csv")["net"]
-    row = {"task": task, "cost": cost, "status": s["status"], "success": s["success"], "iter": s["iter"],
-           "wall_s": s["wall_s"], "reference_status": r["status"], "reference_success": r["success"],
-           **inverse_dynamics_row(pd.read_csv(id_csv)),
+    row = {"status": s["status"], "success": s["success"], "iter": s["iter"], "wall_s": s["wall_s"],
+           "reference_status": r["status"], "reference_success": r["success"],
            "rms_qm_elbow_without_nm": rms(m_without), "rms_qm_elbow_with_nm": rms(m_with),
            "c_pct": user_torque_ratio_pct(m_with, m_without),
            "elbow_motor_torque_rms_nm": s["elbow_motor_torque_rms_nm"],
@@ -53,6 +52,12 @@ def validation_row(task: str, cost: str, solve: str, reference: str, id_csv: str
         row[f"{brace}_force_rms_n"] = v
         row[f"{brace}_moment_rms_nm"] = s["brace_moment_rms_nm"][brace]
     return row
+
+
+def validation_row(task: str, cost: str, solve: str, reference: str, id_csv: str) -> dict:
+    """One (task, cost): the validation solve's folder, the functional-task solve's (no device) and Table 5.2's
+    series of the task."""
+    return {"task": task, "cost": cost, **inverse_dynamics_row(pd.read_csv(id_csv)), **device_effect(solve, reference)}
 
 
 def validation_table(cases: list[dict], out_csv: str) -> pd.DataFrame:
