@@ -1,6 +1,7 @@
 """Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
-each.
+each; with --bushing, a third row with compliant braces (exo.compliant, exo.bushing's stiffness) in place of the rigid
+body cuts, and the figures that compare the two (C, the muscles' elbow torque, the braces' deflection).
 
 Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`, `exomuscle.exo.validation.build`
 with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
@@ -8,7 +9,7 @@ runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It read
 customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
 
     .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--no-codegen]
-                                                  [--json PATH]
+                                                  [--bushing] [--json PATH]
 
 --no-codegen evaluates both NLPs' point functions in CasADi's virtual machine (exo.validation.codegen: false); by
 default both are compiled into the shared compile cache, as the pipeline's jobs do.
@@ -27,9 +28,10 @@ import sys  # noqa: E402
 import record  # noqa: E402
 from exomuscle.core.config import load_config  # noqa: E402
 from exomuscle.core.resources import REPO_ROOT  # noqa: E402
+from exomuscle.exo.compliant import Bushing  # noqa: E402
 from exomuscle.exo.definition import Device  # noqa: E402
 from exomuscle.exo.validation import build as build_with_device  # noqa: E402
-from exomuscle.exo.validation import with_motors  # noqa: E402
+from exomuscle.exo.validation import rms, with_motors  # noqa: E402
 from exomuscle.ocp.study_models import prepare_ocp, solver_settings  # noqa: E402
 from exomuscle.exo.validation import load_task  # noqa: E402
 from ocp_speed import study_inputs  # noqa: E402
@@ -42,7 +44,7 @@ def row(label: str, task: str, cost: str, n_intervals: int, ocp, sol) -> dict:
     return {"task": task, "cost": cost, "device": label, "n_intervals": n_intervals, "variables": ocp.nlp_size[0],
             "constraints": ocp.nlp_size[1], "iterations": sol.iterations, "build_s": ocp.build_s,
             "solve_s": sol.wall_s, "s_per_iteration": sol.wall_s / max(sol.iterations, 1), "status": sol.status,
-            "weights": dict(sol.weights)}
+            "weights": dict(sol.weights), "solution": sol}
 
 
 def print_row(r: dict) -> None:
@@ -57,6 +59,7 @@ def main() -> None:
     parser.add_argument("--cost", default="cr", choices=["cr", "fo", "wen"])
     parser.add_argument("--intervals", type=int, default=None, help="default: the config's ocp.n_intervals")
     parser.add_argument("--no-codegen", action="store_true", help="CasADi's virtual machine, no C compile")
+    parser.add_argument("--bushing", action="store_true", help="also solve with compliant braces (exo.bushing)")
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
     record.add_json_option(parser)
     args = parser.parse_args()
@@ -84,12 +87,30 @@ def main() -> None:
         rows.append(row("none", args.task, args.cost, solver_cfg["n_intervals"], ocp, ocp.solve(weights)))
         print_row(rows[-1])
         device = with_motors(Device.from_json(device_json), validation["motors"])
-        ocp, _, _ = build_with_device(inputs, device, args.cost, *common, codegen=not args.no_codegen)
-        sol = ocp.solve({**weights, "p_A": validation["motor_weight"]})
-        rows.append(row("exo", args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
-        print_row(rows[-1])
+        muscle_torque = {"none": rms(ocp.problem.context.muscle_elbow_torque(rows[-1]["solution"])[0])}
+        braces = [("exo", None)] + ([("bushing", Bushing.from_config(config["exo"]["bushing"]))] if args.bushing else [])
+        for label, bushing in braces:
+            ocp, arm, _, compliant = build_with_device(inputs, device, args.cost, *common,
+                                                       codegen=not args.no_codegen, bushing=bushing)
+            sol = ocp.solve({**weights, "p_A": validation["motor_weight"]})
+            rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
+            print_row(rows[-1])
+            muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])
+            if compliant is not None:
+                rows[-1].update(compliant.deflection_responses(sol))
         print(f"# with the device: {rows[1]['solve_s'] / rows[0]['solve_s']:.1f}x the solve time, "
               f"{rows[1]['build_s'] / rows[0]['build_s']:.1f}x the build time")
+        for r in rows[1:]:
+            r["c_pct"] = 100.0 * muscle_torque[r["device"]] / muscle_torque["none"]
+            print(f"# {r['device']}: C = {r['c_pct']:.3g} % (muscles' elbow torque RMS {muscle_torque[r['device']]:.4g} "
+                  f"against {muscle_torque['none']:.4g} N·m without the device)")
+        if args.bushing:
+            r = rows[-1]
+            print(f"# bushing: {r['solve_s'] / rows[1]['solve_s']:.1f}x the rigid braces' solve time; RMS deflection "
+                  + ", ".join(f"{b} {r['brace_deflection_rms_mm'][b]:.2f} mm / {r['brace_rotation_rms_deg'][b]:.2f}°"
+                              for b in r["brace_deflection_rms_mm"]))
+        for r in rows:
+            r.pop("solution", None)
     record.write(args.json, "exo_validation", rows)
 
 

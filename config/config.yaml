@@ -236,7 +236,11 @@ exo:
       elbow: {roles: [elbow_flexion], translation_direction: [0.0, 1.0, 0.0], rotation_axis: [0.0, 1.0, 0.0]}
       shoulder: {roles: [shoulder_abduction, shoulder_flexion], translation_direction: [0.0, 1.0, 0.0],
                  rotation_axis: [1.0, 0.0, 0.0]}
+    braces: [rigid]
     codegen: true
+  bushing:
+    translational_stiffness_n_per_m: [3700.0, 2250.0, 3150.0]
+    rotational_stiffness_nm_per_rad: [10.6, 2.0, 12.0]
   sizing:
     enabled: false
     run: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]

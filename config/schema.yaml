@@ -1305,6 +1305,33 @@ properties:
             description: "Compile each sweep solve's point functions to C, as exo.validation.codegen. Every offset is a new device and compiles anew, and still pays - on the default study's ES with Crowninshield (benchmarks/exo_validation.py) a compiled solve took 108 s to build and 50 s to solve, one in CasADi's virtual machine 36 s and 399 s."
             type: boolean
             default: true
+          braces:
+            description: "The brace models each offset is solved with - rigid (the body cuts of exo.loop) and bushing (compliant braces, exomuscle.exo.compliant, with exo.bushing's stiffness). The bushing solves go to results/exo/<study>/misalignment/bushing/<axis>/<offset>/<task>/<cost>/, the aligned one included, and their rows in misalignment.csv carry braces bushing - how much of the effect the rigid braces create."
+            type: array
+            items: {type: string, enum: [rigid, bushing]}
+            minItems: 1
+            uniqueItems: true
+            default: [rigid]
+      bushing:
+        description: "Compliant braces (exomuscle.exo.compliant) - each brace a linear six-degree-of-freedom bushing, as OpenSim's BushingForce, in the segment's frame (x anterior, y along the segment towards proximal, z lateral in the neutral pose). The default stiffness is the upper-arm physical human-exoskeleton interface of Schiebl et al. 2025 (Sensors 25(15) 4605, Appendix B.1, subject-group linear regressions, the mean of the two directions of each axis) - translation caudo-cranial (x in overhead postures) 3.2 and 4.2 N/mm, disto-proximal (y) 2.4 and 2.1, latero-medial (z) 3.5 and 2.8; rotation 0.18 and 0.19, 0.03 and 0.04, 0.22 and 0.20 N·m per degree. The forearm brace gets the same figures (no forearm measurement at hand). The deflection is quasi-static (exomuscle.exo.compliant says why), so the bushing has no damping."
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          translational_stiffness_n_per_m:
+            description: Translational stiffness along the segment frame's x, y, z (N/m).
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 3
+            maxItems: 3
+            default: [3700.0, 2250.0, 3150.0]
+          rotational_stiffness_nm_per_rad:
+            description: Rotational stiffness about x, y, z (N·m/rad; small rotations, as the sin-angle vector of the relative rotation).
+            type: array
+            items: {type: number, minimum: 0}
+            minItems: 3
+            maxItems: 3
+            default: [10.6, 2.0, 12.0]
       sizing:
         description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing*): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
         type: object

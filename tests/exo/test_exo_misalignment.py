@@ -113,3 +113,16 @@ def test_the_table_against_the_study_follows_each_line_from_the_aligned_point(tm
     assert out.loc["translation", "c_aligned_pct"] == 2.0 and out.loc["translation", "c_at_largest_pct"] == 12.0
     # the failed 10° solve is not interpolated through (it would give 5 + 5·4/47): NaN, and counted
     assert np.isnan(out.loc["rotation", "offset_reaching_thesis_c"]) and out.loc["rotation", "failed_solves"] == 1
+
+
+def test_each_brace_model_follows_its_own_aligned_point(tmp_path):
+    """Compliant braces' rows start from their own aligned solve, not the rigid braces' one."""
+    rows = [("rigid", "aligned", ZERO, 0, 2.0), ("rigid", "elbow", "translation", 20, 12.0),
+            ("bushing", "aligned", ZERO, 0, 6.0), ("bushing", "elbow", "translation", 20, 8.0)]
+    table = pd.DataFrame([{"braces": b, "axis": a, "line": li, "offset_mm": t, "offset_deg": 0, "task": "es",
+                           "cost": "cr", "c_pct": c, "success": True} for b, a, li, t, c in rows])
+    thesis = pd.DataFrame({"task": ["es"], "cost": ["cr"], "c_pct": [7.0]})
+    out = against_thesis(table, thesis, tmp_path / "vs_thesis.csv").set_index("braces")
+    assert out.loc["rigid", "c_aligned_pct"] == 2.0 and out.loc["bushing", "c_aligned_pct"] == 6.0
+    assert out.loc["rigid", "offset_reaching_thesis_c"] == pytest.approx(20 * 5.0 / 10.0)
+    assert out.loc["bushing", "offset_reaching_thesis_c"] == pytest.approx(20 * 1.0 / 2.0)

@@ -86,3 +86,28 @@ def test_a_new_offset_solves_that_offset_alone(run):
     jobs = planned(run, "exo_misalignment", {"exo": {"misalignment": {"translation_mm": [0, 10, 20]}}})
     assert jobs == {"exo_misaligned_device": 1, "exo_misalignment_solve": 1, "exo_misalignment_table": 1,
                     "exo_misalignment_figure": 1, "exo_misalignment": 1}
+
+
+def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
+    """exo.misalignment.braces [rigid, bushing]: three bushing solves (the aligned one included), no rigid one again;
+    their rows carry their deflections and start their own lines. Last in the module: it changes the sweep's table."""
+    both = {"exo": {"misalignment": {"braces": ["rigid", "bushing"]}}}
+    assert planned(run, "exo_misalignment", both) == {"exo_misalignment_bushing_solve": 3,
+                                                      "exo_misalignment_table": 1, "exo_misalignment_figure": 1,
+                                                      "exo_misalignment": 1}
+    snakemake(run, "exo_misalignment", "--configfile", "tiny.yaml", "override.yaml")  # planned() wrote `both`
+    out = run / "results" / "exo" / "tinyexoval"
+    table = pd.read_csv(out / "misalignment.csv")
+    assert list(table["braces"]) == ["rigid"] * 3 + ["bushing"] * 3 and table["success"].all()
+    rigid, bushing = table[table["braces"] == "rigid"], table[table["braces"] == "bushing"]
+    assert list(bushing["offset"]) == list(rigid["offset"])
+    for brace in ("upper_arm_brace", "forearm_brace"):
+        assert (bushing[f"{brace}_deflection_rms_mm"] > 0).all() and rigid[f"{brace}_deflection_rms_mm"].isna().all()
+    stats = (out / "misalignment" / "bushing" / "aligned" / "aligned" / "es" / "cr" / "stats.json").read_text()
+    assert '"braces": "bushing"' in stats
+    braces = pd.read_csv(out / "misalignment" / "bushing" / "aligned" / "aligned" / "es" / "cr" / "braces.csv")
+    assert {"deflection_mm", "rotation_deg"} <= set(braces.columns)
+    vs = pd.read_csv(out / "misalignment_vs_thesis.csv")
+    assert sorted(set(vs["braces"])) == ["bushing", "rigid"]
+    aligned = vs.drop_duplicates("braces").set_index("braces")["c_aligned_pct"]
+    assert aligned["bushing"] == pytest.approx(bushing.iloc[0]["c_pct"])

@@ -525,8 +525,9 @@ EXO_MIS_DIR = f"{EXO_DIR}/misalignment"
 
 
 def exo_misalignment_cases():
-    """[(point, task, cost)] of the sweep (exomuscle.exo.misalignment.sweep_points), tasks and costs checked: the
-    tasks among exo.tasks (one customised device), the costs with their no-device reference in forces.variants."""
+    """[(point, task, cost, braces)] of the sweep (exomuscle.exo.misalignment.sweep_points, for each brace model of
+    exo.misalignment.braces), tasks and costs checked: the tasks among exo.tasks (one customised device), the costs
+    with their no-device reference in forces.variants."""
     from exomuscle.exo.misalignment import sweep_points
 
     tasks = EXO_MIS["tasks"] or EXO["tasks"]
@@ -535,22 +536,32 @@ def exo_misalignment_cases():
         raise ValueError(f"exo.misalignment.tasks: {', '.join(stray)} not in exo.tasks ({', '.join(EXO['tasks'])}), "
                          f"over which the device was customised")
     costs = costs_with_references(EXO_MIS["costs"] or EXO_VAL_COSTS, "exo.misalignment.costs")
-    return [(p, t, c) for p in sweep_points(EXO_MIS) for t in tasks for c in costs]
+    return [(p, t, c, b) for b in EXO_MIS["braces"] for p in sweep_points(EXO_MIS) for t in tasks for c in costs]
 
 
-def exo_misalignment_solve(point, task, cost):
-    """A sweep point's solve folder: the aligned point is the validation's own solve."""
+def exo_misalignment_solve(point, task, cost, braces="rigid"):
+    """A sweep point's solve folder: with rigid braces the aligned point is the validation's own solve; the compliant
+    braces' solves, the aligned one too, are under misalignment/bushing/."""
     from exomuscle.exo.misalignment import ZERO
 
+    if braces == "bushing":
+        return f"{EXO_MIS_DIR}/bushing/{point.axis}/{point.name}/{task}/{cost}"
     if point.axis == ZERO:
         return f"{EXO_VAL_DIR}/{task}/{cost}"
     return f"{EXO_MIS_DIR}/{point.axis}/{point.name}/{task}/{cost}"
 
 
+def exo_misalignment_device(axis, offset):
+    """The device of a sweep point: the customised one when aligned, else the offset's."""
+    from exomuscle.exo.misalignment import ZERO
+
+    return f"{EXO_DIR}/device.json" if axis == ZERO else f"{EXO_MIS_DIR}/{axis}/{offset}/device.json"
+
+
 def exo_misalignment_solve_inputs(wildcards):
     """A sweep solve's inputs: the validation solve's, with the offset's device in place of the customised one."""
-    return {**exo_validation_solve_inputs(wildcards),
-            "device": f"{EXO_MIS_DIR}/{wildcards.axis}/{wildcards.offset}/device.json"}
+    return {**exo_validation_solve_inputs(wildcards), "device": exo_misalignment_device(wildcards.axis,
+                                                                                          wildcards.offset)}
 
 
 def exo_misalignment_outputs():

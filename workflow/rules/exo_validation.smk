@@ -3,7 +3,8 @@
 # the functional-task stage's weights, Tables 5.2-5.3 beside the study's, one figure per task (Figures 5.5-5.7).
 # Then the misalignment sweep (exomuscle.exo.misalignment): the same device with the elbow's or the shoulder
 # module's axes moved off the user's, one solve per (offset, task, cost), the aligned point being the validation's
-# own solve. EXO_VAL, EXO_MIS and the input functions are in common.smk.
+# own solve; with exo.misalignment.braces naming bushing, each point is solved again with compliant braces
+# (exomuscle.exo.compliant), the aligned one included. EXO_VAL, EXO_MIS and the input functions are in common.smk.
 
 
 rule exo_validation_id:
@@ -145,6 +146,7 @@ rule exo_misalignment_solve:
         **exo_validation_params(),
         codegen=EXO_MIS["codegen"],
     wildcard_constraints:
+        axis=r"[a-z_]+",
         offset=r"t[0-9p]+_r[0-9p]+",
         task=vocab.wildcard(vocab.TASKS),
         cost=vocab.wildcard(vocab.COSTS),
@@ -162,17 +164,46 @@ rule exo_misalignment_solve:
         "../scripts/exo_validation_solve.py"
 
 
+rule exo_misalignment_bushing_solve:
+    input:
+        unpack(exo_misalignment_solve_inputs),
+        resources=MUSCLE_RESOURCES + EXO_RESOURCES,
+    output:
+        solve=directory(f"{EXO_MIS_DIR}/bushing/{{axis}}/{{offset}}/{{task}}/{{cost}}"),
+    params:
+        **exo_validation_params(),
+        codegen=EXO_MIS["codegen"],
+        bushing=EXO["bushing"],
+    wildcard_constraints:
+        axis=r"[a-z_]+",
+        offset=r"aligned|t[0-9p]+_r[0-9p]+",
+        task=vocab.wildcard(vocab.TASKS),
+        cost=vocab.wildcard(vocab.COSTS),
+    threads: 1
+    log:
+        f"logs/{STUDY}/exo/misalignment/bushing_{{axis}}_{{offset}}_{{task}}_{{cost}}.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/misalignment/bushing_{{axis}}_{{offset}}_{{task}}_{{cost}}.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=4000,
+        runtime=120,
+    script:
+        "../scripts/exo_validation_solve.py"
+
+
 rule exo_misalignment_table:
     localrule: True
     input:
-        solves=lambda w: [exo_misalignment_solve(p, t, c) for p, t, c in exo_misalignment_cases()],
-        references=lambda w: [f"{TASKS_DIR}/{t}/amm-{c}" for _, t, c in exo_misalignment_cases()],
+        solves=lambda w: [exo_misalignment_solve(p, t, c, b) for p, t, c, b in exo_misalignment_cases()],
+        references=lambda w: [f"{TASKS_DIR}/{t}/amm-{c}" for _, t, c, _ in exo_misalignment_cases()],
         thesis="resources/thesis/thesis_table_5_2_5_3.csv",
     output:
         table=f"{EXO_DIR}/misalignment.csv",
         thesis=f"{EXO_DIR}/misalignment_vs_thesis.csv",
     params:
-        cases=lambda w: [[p.axis, p.name, t, c] for p, t, c in exo_misalignment_cases()],
+        cases=lambda w: [[p.axis, p.name, t, c, b] for p, t, c, b in exo_misalignment_cases()],
     log:
         f"logs/{STUDY}/exo/misalignment/table.log",
     benchmark:

@@ -1,4 +1,6 @@
-"""Rule exo_validation_solve: one functional task with one muscle cost and the customised device attached."""
+"""Rules exo_validation_solve, exo_misalignment_solve and exo_misalignment_bushing_solve: one functional task with one
+muscle cost and a device attached (the customised one, or a sweep point's), by rigid braces or, when the rule gives
+`bushing` (exo.bushing), compliant ones."""
 import os
 
 os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakemake.threads)
@@ -7,6 +9,7 @@ from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
 from exomuscle.core.vocabulary import variant_of  # noqa: E402
+from exomuscle.exo.compliant import Bushing  # noqa: E402
 from exomuscle.exo.definition import Device  # noqa: E402
 from exomuscle.exo.validation import solve_validation, with_motors  # noqa: E402
 from exomuscle.tasks import weights as task_weights  # noqa: E402
@@ -20,4 +23,5 @@ weights, source = task_weights.resolve(p.weights, variant,
 device = with_motors(Device.from_json(i.device), p.motors)
 inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}
 solve_validation(inputs, device, w.task, w.cost, p.solver, p.muscles, p.lab_up_axis, p.gravity, weights, source,
-                 p.motor_weight, snakemake.output.solve, p.codegen)
+                 p.motor_weight, snakemake.output.solve, p.codegen,
+                 Bushing.from_config(p.bushing) if hasattr(p, "bushing") else None)

@@ -6,13 +6,15 @@ offsets each solved like the validation (exo.validation), and what the muscles d
   (exo.dimensions.ALIGNED_ROLES) along the group's configured translation direction and rotation axis, on top of
   exo.alignment. Zero offset is the validation's own device: its solves are the sweep's first point.
 - "lines" sweeps the translation at zero rotation and the rotation at zero translation; "grid" every pair.
-- misalignment.csv: one row per (axis group, offset, task, cost) with C (Eq. 5.7), Σ rRMS_FM, the antagonist
+- Each point can be solved with rigid braces and with compliant ones (exo.compliant; `braces` in the table).
+- misalignment.csv: one row per (brace model, axis group, offset, task, cost) with C (Eq. 5.7), Σ rRMS_FM, the antagonist
   share, the forearm motors' spurious torques and the braces' RMS force (brace_force_rms_n: the root sum of
   squares of each brace's RMS force, which are beside it); misalignment_vs_thesis.csv: along each
   line, the offset at which C reaches the study's value (linear interpolation between swept points), if it does.
 """
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +24,7 @@ import pandas as pd
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.exo.architecture import study_device
+from exomuscle.exo.compliant import BUSHING, RIGID
 from exomuscle.exo.definition import Device
 from exomuscle.exo.dimensions import ALIGNED_ROLES, Alignment, AxisOffset, initial_dimensions
 from exomuscle.model.definition import Model
@@ -162,23 +165,31 @@ def write_misaligned_device(device_json: str, tasks: dict, point: SweepPoint, ax
     return table
 
 
-def misalignment_row(point: SweepPoint, task: str, cost: str, solve: str, reference: str) -> dict:
-    """One (offset, task, cost): the validation's figures of its solve with the device against the functional-task
-    solve without it (validation_table.device_effect), under the names of the issue's table."""
+def misalignment_row(point: SweepPoint, task: str, cost: str, solve: str, reference: str, braces: str = RIGID) -> dict:
+    """One (offset, task, cost, brace model): the validation's figures of its solve with the device against the
+    functional-task solve without it (validation_table.device_effect), under the names of the issue's table; with
+    compliant braces, also their RMS deflection (mm, degrees) per brace."""
     from exomuscle.exo.validation_table import device_effect
 
     effect = device_effect(solve, reference)
-    braces = [effect[k] for k in effect if k.endswith("_force_rms_n")]  # one per brace
-    return {"axis": point.axis, "line": point.line, "offset": point.name, "offset_mm": point.translation_mm,
-            "offset_deg": point.rotation_deg, "task": task, "cost": cost,
+    forces = [effect[k] for k in effect if k.endswith("_force_rms_n")]  # one per brace
+    deflection = {}
+    if braces == BUSHING:
+        stats = json.loads((Path(solve) / "stats.json").read_text())
+        for key, unit in (("brace_deflection_rms_mm", "mm"), ("brace_rotation_rms_deg", "deg")):
+            for brace, value in stats[key].items():
+                deflection[f"{brace}_deflection_rms_{unit}"] = value
+    return {"braces": braces, "axis": point.axis, "line": point.line, "offset": point.name,
+            "offset_mm": point.translation_mm, "offset_deg": point.rotation_deg, "task": task, "cost": cost,
             "sum_rrms_fm_pct": effect["sum_rrms_fm_with_pct"], "cocontraction": effect["antagonist_share_with_pct"],
             "cocontraction_without": effect["antagonist_share_without_pct"],
-            "brace_force_rms_n": float(np.sqrt(np.sum(np.square(braces)))), **effect}
+            "brace_force_rms_n": float(np.sqrt(np.sum(np.square(forces)))), **effect, **deflection}
 
 
 def misalignment_table(cases: list[dict], out_csv: str) -> pd.DataFrame:
-    """cases: {point, task, cost, solve, reference}; one row each, the aligned rows first."""
-    df = pd.DataFrame([misalignment_row(c["point"], c["task"], c["cost"], c["solve"], c["reference"]) for c in cases])
+    """cases: {point, task, cost, solve, reference, braces (default rigid)}; one row each, in the given order."""
+    df = pd.DataFrame([misalignment_row(c["point"], c["task"], c["cost"], c["solve"], c["reference"],
+                                        c.get("braces", RIGID)) for c in cases])
     write_table_csv(out_csv, df)
     return df
 
@@ -197,23 +208,26 @@ def offset_reaching(offsets, values, target: float) -> float:
 
 
 def against_thesis(table: pd.DataFrame, thesis: pd.DataFrame, out_csv: str) -> pd.DataFrame:
-    """Along each line (translation at zero rotation, rotation at zero translation) of each axis group, task and
-    cost: C aligned, at the largest offset, the study's C and the offset that reaches it (NaN: not within the
-    sweep). Failed solves are left out of the interpolation and counted."""
+    """Along each line (translation at zero rotation, rotation at zero translation) of each brace model, axis group,
+    task and cost: C aligned, at the largest offset, the study's C and the offset that reaches it (NaN: not within
+    the sweep). Failed solves are left out of the interpolation and counted."""
     thesis = thesis.set_index(["task", "cost"])
-    aligned = table[table["axis"] == ZERO].set_index(["task", "cost"])
+    if "braces" not in table:
+        table = table.assign(braces=RIGID)
+    aligned = table[table["axis"] == ZERO].set_index(["braces", "task", "cost"])
     rows = []
-    for (axis, task, cost), g in table[table["axis"] != ZERO].groupby(["axis", "task", "cost"], sort=False):
+    for (braces, axis, task, cost), g in table[table["axis"] != ZERO].groupby(["braces", "axis", "task", "cost"],
+                                                                               sort=False):
         for line, column, unit in (("translation", "offset_mm", "mm"), ("rotation", "offset_deg", "deg")):
             on = g[g["line"] == line]
-            if on.empty or (task, cost) not in aligned.index:
+            if on.empty or (braces, task, cost) not in aligned.index:
                 continue
-            a = aligned.loc[(task, cost)]
+            a = aligned.loc[(braces, task, cost)]
             pts = pd.concat([pd.DataFrame({column: [0.0], "c_pct": [a["c_pct"]], "success": [a["success"]]}),
                              on[[column, "c_pct", "success"]]]).sort_values(column)
             ok = pts[pts["success"].astype(bool)]
             study_c = thesis.loc[(task, cost), "c_pct"] if (task, cost) in thesis.index else float("nan")
-            rows.append({"axis": axis, "line": line, "unit": unit, "task": task, "cost": cost,
+            rows.append({"braces": braces, "axis": axis, "line": line, "unit": unit, "task": task, "cost": cost,
                          "c_aligned_pct": float(a["c_pct"]), "largest_offset": float(pts[column].max()),
                          "c_at_largest_pct": float(pts["c_pct"].iloc[-1]), "thesis_c_pct": study_c,
                          "offset_reaching_thesis_c": offset_reaching(ok[column], ok["c_pct"], study_c)

@@ -1,8 +1,9 @@
 """The misalignment sweep against the offset: one column per line of the sweep (an axis group's translation, its
 rotation), one row per measure (C with the study's value dashed, Σ rRMS_FM with its no-device value dotted, the
 antagonist share (left out where the forces have vanished), the forearm motors' spurious torque, the braces' RMS
-force), every axis from zero; one colour per cost, one marker per task; a failed solve is ringed in red, so it is
-seen and not read as a result."""
+force), every axis from zero; one colour per cost, one marker per task, solid lines for rigid braces and dash-dotted
+ones with open markers for compliant braces (exo.compliant); a failed solve is ringed in red, so it is seen and not
+read as a result."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -14,6 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from exomuscle.exo.compliant import RIGID  # noqa: E402
 from exomuscle.exo.misalignment import ZERO  # noqa: E402
 from exomuscle.ocp.figures import COST_COLOURS  # noqa: E402
 
@@ -39,6 +41,8 @@ def _lines(table: pd.DataFrame) -> list[tuple[str, str, str]]:
 
 
 def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi: int = 120) -> None:
+    if "braces" not in table:
+        table = table.assign(braces=RIGID)
     lines = _lines(table)
     if not lines:
         raise ValueError("misalignment figure: the sweep has no offset besides the aligned device")
@@ -49,24 +53,25 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
     aligned = table[table["axis"] == ZERO]
     for j, (axis, line, column) in enumerate(lines):
         on = pd.concat([aligned.assign(**{column: 0.0}), table[(table["axis"] == axis) & (table["line"] == line)]])
-        for (task, cost), g in on.groupby(["task", "cost"], sort=False):
+        for (braces, task, cost), g in on.groupby(["braces", "task", "cost"], sort=False):
             g = g.sort_values(column)
             colour, marker = COST_COLOURS.get(f"amm-{cost}"), MARKERS[tasks.index(task) % len(MARKERS)]
+            rigid = braces == RIGID
             ok = g["success"].astype(bool)
             for i, (measure, label, reference) in enumerate(MEASURES):
                 ax = axes[i, j]
                 y = g[measure].where(g["sum_rrms_fm_pct"] >= SHARE_UNDEFINED_BELOW_PCT) \
                     if measure == "cocontraction" else g[measure]
-                ax.plot(g[column], y, "-", color=colour, lw=1.0, marker=marker, ms=4,
-                        label=f"{cost} {task}" if i == 0 else None)
+                ax.plot(g[column], y, "-" if rigid else "-.", color=colour, lw=1.0, marker=marker, ms=4,
+                        mfc=colour if rigid else "none", label=f"{cost} {task} {braces}" if i == 0 else None)
                 ax.plot(g.loc[~ok, column], g.loc[~ok, measure], linestyle="none", marker=marker, ms=7,
                         mfc="none", mec="red")
+                if j == 0:
+                    ax.set_ylabel(label, fontsize=8)
                 if reference == "thesis" and (task, cost) in study.index:
                     ax.axhline(study[(task, cost)], color=colour, ls="--", lw=0.7)
                 elif reference:
                     ax.axhline(float(g[reference].iloc[0]), color=colour, ls=":", lw=0.7)
-                if j == 0:
-                    ax.set_ylabel(label, fontsize=8)
         for i, (measure, _, _) in enumerate(MEASURES):
             top = axes[i, j].dataLim.y1
             axes[i, j].set_ylim(0.0, max(1.1 * top if np.isfinite(top) else 0.0, MIN_SPAN.get(measure, 0.0), 1e-12))

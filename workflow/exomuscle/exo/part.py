@@ -111,6 +111,62 @@ def split_springs(device, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return values[:n_t], values[n_t:2 * n_t], values[2 * n_t:]
 
 
+class Motors:
+    """The device's motors as OCP pieces, shared by the rigid (device_part) and the compliant (exo.compliant) parts:
+    the control block Q_A within ± each stall torque, its torque-speed line |τ| + τ_s |ω| / ω_0 ≤ τ_s as four linear
+    path constraints per motor, the p_A term, S Q_A on the device's coordinates and the responses (RMS torque
+    against nominal). A device without motors gives no block, constraint or term."""
+
+    def __init__(self, sdev: SymbolicDevice, catalogue: Mapping[str, MotorSpec] | None = None):
+        self.device, self.n_v = sdev.device, sdev.n_v
+        self.specs = motor_specs(sdev, catalogue)
+        self.stall = np.array([s.stall_torque for s in self.specs])
+        self.slope = self.stall / np.array([s.no_load_speed for s in self.specs]) if self.specs else self.stall
+        self.S = ca.DM(sdev.motor_selection)
+        self.rows = [self.device.joint_index(m.joint) for m in self.device.motors]
+
+    def controls(self) -> tuple[ControlBlock, ...]:
+        if not self.specs:
+            return ()
+        motors = self.device.motors
+        return (ControlBlock("Q_A", tuple(m.name for m in motors), -self.stall, self.stall,
+                             lambda sample: np.zeros((len(sample["time"]), len(motors))),
+                             columns=tuple(f"{m.name}_motor_torque" for m in motors),
+                             sto_columns=tuple(f"{m.name}_motor_moment" for m in motors)),)
+
+    def forces(self, pt) -> ca.SX:
+        """S Q_A: the motor torques on the device's coordinates."""
+        return self.S @ pt["Q_A"] if self.specs else ca.DM.zeros(self.n_v)
+
+    def constraints(self, joint_velocities) -> tuple[PathConstraint, ...]:
+        """The torque-speed lines; `joint_velocities(pt)` gives every device coordinate's velocity (n_v)."""
+        if not self.specs:
+            return ()
+        stall, slope = self.stall, self.slope
+
+        def torque_speed(pt):
+            qd = joint_velocities(pt)
+            tau, omega = pt["Q_A"], ca.vertcat(*[qd[i] for i in self.rows])
+            return ca.vertcat(tau + slope * omega, tau - slope * omega, -tau + slope * omega, -tau - slope * omega) \
+                - ca.vertcat(stall, stall, stall, stall)
+
+        n = 4 * len(self.specs)
+        return (PathConstraint("motor_torque_speed", torque_speed, np.full(n, -np.inf), np.zeros(n)),)
+
+    def terms(self, motor_weight: str) -> tuple[Term, ...]:
+        return (Term("A", motor_weight, lambda pt: ca.sumsqr(pt["Q_A"])),) if self.specs else ()
+
+    def responses(self, sol) -> dict:
+        if not self.specs:
+            return {"motor_rms_torque_nm": {}, "motor_rms_over_nominal": {}}
+        tau = sol.trajectory.controls_at_points("Q_A")
+        rms = np.sqrt(np.mean(tau**2, axis=1))
+        motors = self.device.motors
+        return {"motor_rms_torque_nm": {m.name: float(r) for m, r in zip(motors, rms)},
+                "motor_rms_over_nominal": {m.name: float(r / s.nominal_torque)
+                                           for m, r, s in zip(motors, rms, self.specs)}}
+
+
 def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
                 catalogue: Mapping[str, MotorSpec] | None = None, motor_weight: str = "p_A",
                 velocity_bound: float = 20.0, spring_bounds: SpringBounds | None = None) -> Part:
@@ -118,11 +174,7 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
     `springs` (k, q0, F): their fixed values, or with `spring_bounds` the initial guess of the springs block."""
     device = sdev.device
     nv, nh = sdev.n_v, sdev.n_h
-    specs = motor_specs(sdev, catalogue)
-    stall = np.array([s.stall_torque for s in specs])
-    slope = stall / np.array([s.no_load_speed for s in specs]) if specs else stall
-    S = ca.DM(sdev.motor_selection)
-    motor_rows = [device.joint_index(m.joint) for m in device.motors]
+    motors = Motors(sdev, catalogue)
     k, q0, F = springs if springs is not None else sdev.default_spring_values()
     guess = _Guess(Loop(sdev), (k, q0, F))
     names, eq = tuple(device.coordinate_names), tuple(device.equation_names)
@@ -150,15 +202,6 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
               block("qdd_E", names, -np.inf, np.inf, scale=10.0),
               block("lambda_I", eq, -np.inf, np.inf, scale=10.0),
               block("lambda_A", eq, -np.inf, np.inf, scale=10.0))
-    controls = ()
-    if specs:
-        controls = (ControlBlock("Q_A", tuple(m.name for m in device.motors), -stall, stall,
-                                 lambda sample: np.zeros((len(sample["time"]), len(device.motors))),
-                                 columns=tuple(f"{m.name}_motor_torque" for m in device.motors),
-                                 sto_columns=tuple(f"{m.name}_motor_moment" for m in device.motors)),)
-
-    def motor_forces(pt):
-        return S @ pt["Q_A"] if specs else ca.DM.zeros(nv)
 
     def jacobians(pt):
         return sdev.loop_jacobians(pt["q"], pt["q_E"])
@@ -177,12 +220,7 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
 
     def actuation(pt):
         _, _, h_v = jacobians(pt)
-        return h_v.T @ pt["lambda_A"] - (motor_forces(pt) + sdev.spring_forces(pt["q_E"], *spring_values(pt)))
-
-    def torque_speed(pt):
-        tau, omega = pt["Q_A"], ca.vertcat(*[pt["qd_E"][i] for i in motor_rows])
-        return ca.vertcat(tau + slope * omega, tau - slope * omega, -tau + slope * omega, -tau - slope * omega) \
-            - ca.vertcat(stall, stall, stall, stall)
+        return h_v.T @ pt["lambda_A"] - (motors.forces(pt) + sdev.spring_forces(pt["q_E"], *spring_values(pt)))
 
     zeros_h, zeros_v = np.zeros(nh), np.zeros(nv)
     constraints = (PathConstraint("loop_position", lambda pt: jacobians(pt)[0], zeros_h, zeros_h),
@@ -190,22 +228,14 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
                    PathConstraint("loop_acceleration", acceleration, zeros_h, zeros_h),
                    PathConstraint("brace_inertial", inertial, zeros_v, zeros_v),
                    PathConstraint("brace_actuation", actuation, zeros_v, zeros_v))
-    if specs:
-        constraints += (PathConstraint("motor_torque_speed", torque_speed, np.full(4 * len(specs), -np.inf),
-                                       np.zeros(4 * len(specs))),)
+    constraints += motors.constraints(lambda pt: pt["qd_E"])
     dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_I"]),
                 Dynamics(f"{name}_motors_springs", APPLIED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_A"]))
-    terms = (Term("A", motor_weight, lambda pt: ca.sumsqr(pt["Q_A"])),) if specs else ()
 
     def motor_responses(sol) -> dict:
-        out = {"springs": dict(zip(labels, (sol.trajectory.parameters["springs"][:, 0] if free_springs
-                                            else np.r_[k, q0, F]).tolist()))}
-        if not specs:
-            return {**out, "motor_rms_torque_nm": {}, "motor_rms_over_nominal": {}}
-        tau = sol.trajectory.controls_at_points("Q_A")
-        rms = np.sqrt(np.mean(tau**2, axis=1))
-        return {**out, "motor_rms_torque_nm": {m.name: float(r) for m, r in zip(device.motors, rms)},
-                "motor_rms_over_nominal": {m.name: float(r / s.nominal_torque) for m, r, s in zip(device.motors, rms, specs)}}
+        values = sol.trajectory.parameters["springs"][:, 0] if free_springs else np.r_[k, q0, F]
+        return {"springs": dict(zip(labels, values.tolist())), **motors.responses(sol)}
 
-    return Part(name, algebraic=blocks, controls=controls, parameters=parameters, terms=terms, dynamics=dynamics,
-                constraints=constraints, responses=(motor_responses,))
+    return Part(name, algebraic=blocks, controls=motors.controls(), parameters=parameters,
+                terms=motors.terms(motor_weight), dynamics=dynamics, constraints=constraints,
+                responses=(motor_responses,))

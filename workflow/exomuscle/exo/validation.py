@@ -23,6 +23,7 @@ import pandas as pd
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.exo.architecture import STUDY_MOTORS
+from exomuscle.exo.compliant import BUSHING, RIGID, Bushing, CompliantBraces, rotation_deg
 from exomuscle.exo.definition import Device
 from exomuscle.exo.loop import Loop, brace_wrenches
 from exomuscle.exo.motors import load_catalogue
@@ -105,16 +106,20 @@ def inverse_dynamics_table(inputs: dict, device_json: str, lab_up_axis: str, gra
 
 
 def build(inputs: dict, device: Device, cost: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
-          gravity_m_s2: float, codegen: bool = True) -> tuple[OCP, StudyModel, SymbolicDevice]:
-    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.part); `codegen`
-    False evaluates the point functions in CasADi's virtual machine instead of compiling them (exo.validation)."""
+          gravity_m_s2: float, codegen: bool = True, bushing: Bushing | None = None
+          ) -> tuple[OCP, StudyModel, SymbolicDevice, CompliantBraces | None]:
+    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.part, or with
+    `bushing` the compliant braces' part of exo.compliant, returned last); `codegen` False evaluates the point
+    functions in CasADi's virtual machine instead of compiling them (exo.validation)."""
     model, data = load_task(inputs, lab_up_axis, gravity_m_s2)
     settings = dataclasses.replace(solver_settings(f"amm-{cost}", solver_cfg, muscles_cfg), codegen=codegen)
     arm = StudyModel(model, settings)
     sdev = SymbolicDevice(device, arm.sym)
-    part = device_part(sdev, velocity_bound=settings.velocity_bound)
+    compliant = None if bushing is None else CompliantBraces(sdev, bushing)
+    part = (device_part(sdev, velocity_bound=settings.velocity_bound) if compliant is None
+            else compliant.part(velocity_bound=settings.velocity_bound))
     ocp = OCP(arm.problem().with_part(part, name=f"amm-{cost}+exoskeleton"), data, settings.transcription())
-    return ocp, arm, sdev
+    return ocp, arm, sdev, compliant
 
 
 def motor_on_user(sdev: SymbolicDevice, q_u: np.ndarray, q_v: np.ndarray, torque: np.ndarray,
@@ -148,15 +153,19 @@ def spurious_torques(sdev: SymbolicDevice, q_u: np.ndarray, q_v: np.ndarray, tau
     return out
 
 
-def solution_series(ocp: OCP, sol, sdev: SymbolicDevice) -> tuple[pd.DataFrame, pd.DataFrame]:
+def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBraces | None = None
+                    ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """At the collocation points of a solve: (time, each motor's torque, the elbow motor's generalised force on
     every user coordinate Bᵀ S_elbow τ_elbow (`<coord>_elbow_motor_nm`) and the forearm motors' spurious torques
-    (`<coord>_spurious_nm`, spurious_torques); the brace wrenches applied to the user, −(λ_I − λ_A) of each body
-    cut, in the segment's frame, long form as exo.stage.braces writes them)."""
+    (`<coord>_spurious_nm`, spurious_torques); the brace wrenches applied to the user, in the segment's frame, long
+    form as exo.stage.braces writes them: −(λ_I − λ_A) of each body cut, or with compliant braces the bushings'
+    K δ + D δ̇, with their deflection). With bushings, Bᵀ S τ is the motors' quasi-static transmission: what a
+    massless device in equilibrium on its braces would put on the user (h_vᵀ w = S τ)."""
     device = sdev.device
     traj = sol.trajectory
     t = ocp.grid.t_points
-    q, q_e = traj.points["q"].T, traj.points["q_E"].T
+    q = traj.points["q"].T
+    q_e = traj.points["q_E"].T if compliant is None else compliant.device_coordinates(sol)
     tau = traj.controls_at_points("Q_A").T
     k = [m.name for m in device.motors].index(ELBOW_MOTOR)
     names = ocp.problem.coordinates
@@ -165,13 +174,23 @@ def solution_series(ocp: OCP, sol, sdev: SymbolicDevice) -> tuple[pd.DataFrame, 
     motors = pd.DataFrame({"time": t, **{f"{m.name}_motor_torque_nm": tau[:, j] for j, m in enumerate(device.motors)},
                            **{f"{n}_elbow_motor_nm": on_user[:, j] for j, n in enumerate(names)},
                            **{f"{n}_spurious_nm": spurious[:, j] for j, n in enumerate(names)}})
-    lam = (traj.points["lambda_I"] - traj.points["lambda_A"]).T
+    if compliant is None:
+        wrenches = brace_wrenches(device, (traj.points["lambda_I"] - traj.points["lambda_A"]).T)
+        deflections = {}
+    else:
+        stacked, delta = compliant.wrenches(sol)
+        wrenches, deflections = compliant.by_brace(stacked), compliant.by_brace(delta)
     rows = []
-    for brace, w in brace_wrenches(device, lam).items():
+    for brace, w in wrenches.items():
         for i in range(len(t)):
-            rows.append({"time": float(t[i]), "brace": brace, "fx_n": w[i, 0], "fy_n": w[i, 1], "fz_n": w[i, 2],
-                         "mx_nm": w[i, 3], "my_nm": w[i, 4], "mz_nm": w[i, 5],
-                         "force_n": float(np.linalg.norm(w[i, :3])), "moment_nm": float(np.linalg.norm(w[i, 3:]))})
+            row = {"time": float(t[i]), "brace": brace, "fx_n": w[i, 0], "fy_n": w[i, 1], "fz_n": w[i, 2],
+                   "mx_nm": w[i, 3], "my_nm": w[i, 4], "mz_nm": w[i, 5],
+                   "force_n": float(np.linalg.norm(w[i, :3])), "moment_nm": float(np.linalg.norm(w[i, 3:]))}
+            if brace in deflections:
+                d = deflections[brace][i]
+                row.update({"deflection_mm": float(1e3 * np.linalg.norm(d[:3])),
+                            "rotation_deg": float(rotation_deg(d[3:])[0])})
+            rows.append(row)
     return motors, pd.DataFrame(rows)
 
 
@@ -182,11 +201,13 @@ def spurious_torque_rms_nm(motors: pd.DataFrame, names) -> float:
 
 def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_cfg: dict, muscles_cfg: dict,
                      lab_up_axis: str, gravity_m_s2: float, weights: dict[str, float], weights_source: str,
-                     motor_weight: float, out_dir: str, codegen: bool = True) -> dict:
+                     motor_weight: float, out_dir: str, codegen: bool = True, bushing: Bushing | None = None) -> dict:
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
-    that does not converge keeps every output, flagged (success false, IPOPT's status)."""
-    ocp, arm, sdev = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen)
+    that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
+    (exo.compliant) in place of the rigid body cuts."""
+    ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,
+                                      codegen, bushing)
     sol = ocp.solve({**weights, "p_A": motor_weight})
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -194,11 +215,12 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     forces = acting_controls(states, controls, list(MUSCLES))
     moments = moments_about(arm.model, muscles_cfg, states, forces)
     write_table_csv(out / "elbow_moments.csv", moments)
-    motors, braces = solution_series(ocp, sol, sdev)
+    motors, braces = solution_series(ocp, sol, sdev, compliant)
     write_table_csv(out / "motors.csv", motors)
     write_table_csv(out / "braces.csv", braces)
     by_brace = braces.groupby("brace")
-    extra = {"variant": f"amm-{cost}", "weights_source": weights_source, "cocontraction": cocontraction(moments, forces),
+    extra = {"variant": f"amm-{cost}", "weights_source": weights_source,
+             "braces": BUSHING if compliant else RIGID, "bushing": dataclasses.asdict(bushing) if compliant else None, "cocontraction": cocontraction(moments, forces),
              "device_motors": {m.name: m.catalogue_model for m in device.motors},
              "muscle_elbow_torque_rms_nm": rms(moments["net"]),
              "elbow_motor_torque_rms_nm": rms(motors[f"{ELBOW_MOTOR}_motor_torque_nm"]),

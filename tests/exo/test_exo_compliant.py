@@ -1,0 +1,174 @@
+"""Compliant braces (exo.compliant): the four-bar's linear coupling, the bushings' forces as the gradient of their
+potential (finite differences), and, as the bushings stiffen, the user's load tending to the rigid coordinate
+partitioning's Bᵀ(ID_e − S Q_A − Q_springs) (exo.loop, an independent implementation)."""
+import casadi as ca
+import numpy as np
+import pytest
+from exo_fixtures import GRAVITY, study  # noqa: F401  (fixture)
+from exomuscle.exo.architecture import DIRECT, study_device
+from exomuscle.exo.compliant import Bushing, CompliantBraces, internal_coupling, rotation_deg
+from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.ocp.parts import APPLIED, Point
+from exomuscle.recordings.synthetic import joint_trajectory
+
+SCHIEBL = Bushing((3700.0, 2250.0, 3150.0), (10.6, 2.0, 12.0))
+
+
+def test_the_four_bar_is_a_parallelogram_rear_crank_with_the_front_coupler_against_it(study):
+    device, sdev, _ = study
+    T, independent = internal_coupling(sdev)
+    names = device.coordinate_names
+    front, rear, coupler = (names.index(n) for n in ("shoulder_flexion_crank", "shoulder_flexion_rear_crank",
+                                                     "four_bar_coupler"))
+    assert rear not in independent and coupler not in independent and len(independent) == 12
+    column = independent.index(front)
+    np.testing.assert_allclose(T[rear], np.eye(12)[column], atol=1e-12)     # q7 = q6
+    np.testing.assert_allclose(T[coupler], -np.eye(12)[column], atol=1e-12)  # q8 = −q6
+
+
+def test_the_direct_drive_has_no_internal_loop(model, sym):
+    sdev = SymbolicDevice(study_device(model, flexion_drive=DIRECT), sym)
+    T, independent = internal_coupling(sdev)
+    np.testing.assert_array_equal(T, np.eye(sdev.n_v))
+    assert independent == list(range(sdev.n_v))
+
+
+def test_bushing_config_names_the_bad_key():
+    good = {"translational_stiffness_n_per_m": [1, 2, 3], "rotational_stiffness_nm_per_rad": [1, 1, 1]}
+    assert Bushing.from_config(good).stiffness.tolist() == [1, 2, 3, 1, 1, 1]
+    with pytest.raises(KeyError, match="stiff"):
+        Bushing.from_config({**good, "stiff": [1, 1, 1]})
+    with pytest.raises(ValueError, match="translational_stiffness_n_per_m"):
+        Bushing.from_config({**good, "translational_stiffness_n_per_m": [1, -2, 3]})
+    with pytest.raises(ValueError, match="> 0"):
+        Bushing.from_config({**good, "rotational_stiffness_nm_per_rad": [0, 1, 1]})
+
+
+def _independent(sdev):
+    return internal_coupling(sdev)[1]
+
+
+@pytest.fixture(scope="module")
+def pose(model, study):
+    """A user pose of ES, the rigid braces' device coordinates there, and a small deflection of them."""
+    _, _, loop = study
+    _, q_task = joint_trajectory(model, "es", 100.0)
+    q = q_task[200]
+    q_v = loop.from_reference(q)
+    return q, q_v
+
+
+def test_the_bushing_forces_are_the_gradient_of_their_potential(study, pose):
+    """−∂V/∂q_u and −∂V/∂z by central differences of V = ½ δᵀ K δ against −h_uᵀ w and −Tᵀ h_vᵀ w."""
+    _, sdev, _ = study
+    braces = CompliantBraces(sdev, SCHIEBL)
+    q, q_v = pose
+    rng = np.random.default_rng(1)
+    z = q_v[braces.independent] + rng.normal(scale=0.01, size=len(braces.independent))
+    K = np.asarray(braces.K).ravel()
+
+    def potential(q_u, z_):
+        delta = np.asarray(braces.deflection(q_u, braces.full(z_))[0]).ravel()
+        return 0.5 * delta @ (K * delta)
+
+    w, h_u, h_v = (np.asarray(x) for x in braces.wrench(q, z))
+    assert np.abs(w).max() > 1.0, "the deflection loads the braces"
+    step = 1e-6
+    grad_u = [(potential(q + step * e, z) - potential(q - step * e, z)) / (2 * step) for e in np.eye(len(q))]
+    grad_z = [(potential(q, z + step * e) - potential(q, z - step * e)) / (2 * step) for e in np.eye(len(z))]
+    np.testing.assert_allclose(-h_u.T @ w.ravel(), -np.array(grad_u), rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(-(braces.T.T @ h_v.T @ w.ravel()), -np.array(grad_z), rtol=1e-6, atol=1e-6)
+
+
+def test_stiff_bushings_carry_to_the_user_what_the_rigid_partitioning_does(study, pose):
+    """At rest, with motor torques applied, solve the device's static equilibrium on the bushings (Newton on the
+    part's own equations of motion); the user's load −h_uᵀ w tends to Bᵀ(ID_e − S Q_A − Q_s) as K grows, and the
+    deflection shrinks as 1/K."""
+    device, sdev, loop = study
+    q, q_v = pose
+    zeros = np.zeros(len(q))
+    state = loop.kinematics(q[None], zeros[None], zeros[None], q_v0=q_v)
+    tau = np.array([1.0, -0.5, 0.5, 2.0, 0.3])
+    rigid = loop.device_forces(state, GRAVITY, tau[None])["user"][0]
+    errors, deflections = [], []
+    z_eq = q_v[_independent(sdev)]
+    for scale in (10000.0, 100.0, 1.0):  # continuation from the stiffest, where the rigid solution is close
+        bushing = Bushing(tuple(scale * SCHIEBL.stiffness[:3]), tuple(scale * SCHIEBL.stiffness[3:]))
+        braces = CompliantBraces(sdev, bushing)
+        part = braces.part()
+        n_z = len(braces.independent)
+        symbols = {"q": ca.SX.sym("q", 12), "q_E": ca.SX.sym("z", n_z), "qd_E": ca.SX.sym("zd", n_z),
+                   "qdd_E": ca.SX.sym("zdd", n_z), "Q_A": ca.SX.sym("Q_A", 5)}
+        pt = Point(symbols, {"gravity": 3}, ca.SX.sym("w"))
+        eom = next(c for c in part.constraints if c.name == "device_equations_of_motion").expression(pt)
+        on_user = next(d for d in part.dynamics if d.kind == APPLIED).force(pt)
+        z = symbols["q_E"]
+        values = {"q": q, "qd_E": np.zeros(n_z), "qdd_E": np.zeros(n_z), "Q_A": tau}
+        others = [symbols[k] for k in values]
+        newton = ca.rootfinder("equilibrium", "newton", {"x": z, "p": ca.vertcat(*others, pt.data("gravity")),
+                                                         "g": eom}, {"abstol": 1e-7, "max_iter": 100, "error_on_fail": False})
+        p = np.concatenate([*values.values(), GRAVITY])
+        z_eq = np.asarray(newton(z_eq, p)).ravel()
+        load = np.asarray(ca.Function("f", [z, *others, pt.data("gravity")], [on_user])(z_eq, *values.values(),
+                                                                                          GRAVITY)).ravel()
+        errors.append(np.abs(-load - rigid).max())  # applied to the user = −(what the device adds to its equation)
+        deflections.append(np.abs(np.asarray(braces.deflection(q, braces.full(z_eq))[0])).max())
+    errors, deflections = errors[::-1], deflections[::-1]
+    print("stiffness ×1, ×100, ×1e4: |user load − rigid|∞ (N·m)", errors, "max |δ|", deflections)
+    assert deflections[0] > 1e-4
+    assert deflections[2] < 2e-4 * deflections[0]
+    assert errors[2] < 1e-3 * np.abs(rigid).max()
+    assert errors[2] < errors[1] < errors[0] or errors[0] < 1e-6
+
+
+@pytest.mark.slow
+def test_in_the_ocp_stiff_bushings_give_the_rigid_braces_solution(study, model, efe_data):
+    """AOM + the device on E.FE (4 intervals): with bushings 1000 times the measured stiffness the user's torques and
+    the motor torques are the rigid braces' to within 0.1 % of their RMS (the quasi-static bushings tend to the rigid
+    body cuts); with the measured stiffness the solve converges too, and the braces deflect by millimetres."""
+    from exomuscle.exo.part import device_part
+    from exomuscle.ocp.engine import OCP
+    from exomuscle.ocp.study_models import OCPSettings, StudyModel
+
+    _, sdev, _ = study
+    settings = OCPSettings(model="aom", n_intervals=4, codegen=False, ipopt={"tol": 1e-8})
+    arm = StudyModel(model, settings)
+    weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_A": 1e-6}
+    rigid = OCP(arm.problem().with_part(device_part(sdev)), efe_data, settings.transcription()).solve(weights)
+    assert rigid.success, rigid.status
+    results = {}
+    for scale in (1000.0, 1.0):
+        bushing = Bushing(tuple(scale * SCHIEBL.stiffness[:3]), tuple(scale * SCHIEBL.stiffness[3:]))
+        braces = CompliantBraces(sdev, bushing)
+        sol = OCP(arm.problem().with_part(braces.part()), efe_data, settings.transcription()).solve(weights)
+        assert sol.success, (scale, sol.status)
+        results[scale] = (sol, braces.deflection_responses(sol))
+    sol, deflection = results[1000.0]
+    for block in ("Q_H", "Q_A"):
+        a, b = rigid.trajectory.controls[block], sol.trajectory.controls[block]
+        print(block, "max |stiff − rigid| over the block's RMS", np.abs(a - b).max() / np.sqrt(np.mean(a**2)))
+        assert np.abs(a - b).max() < 1e-3 * np.sqrt(np.mean(a**2)), block
+    assert max(deflection["brace_deflection_rms_mm"].values()) < 0.05
+    soft = results[1.0][1]
+    print("measured stiffness: deflection RMS (mm)", soft["brace_deflection_rms_mm"], "rotation (°)",
+          soft["brace_rotation_rms_deg"])
+    assert 0.05 < max(soft["brace_deflection_rms_mm"].values()) < 30.0
+
+
+def test_the_rotation_deflection_is_twice_the_gibbs_vector_and_first_order_the_body_cuts(study, pose):
+    from exomuscle.exo.symbolic import vee_skew
+    from exomuscle.model.symbolic import rotation
+
+    axis = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    for deg in (10.0, 60.0, 120.0, 170.0):
+        E = rotation(tuple(axis), ca.DM(np.radians(deg)))
+        g = np.asarray(ca.evalf(4 * vee_skew(E) / (1 + ca.trace(E)))).ravel()
+        np.testing.assert_allclose(g, 2 * np.tan(np.radians(deg) / 2) * axis, rtol=1e-12)
+        np.testing.assert_allclose(rotation_deg(g[None]), [deg], rtol=1e-12)
+    _, sdev, _ = study
+    braces = CompliantBraces(sdev, SCHIEBL)
+    q, q_v = pose
+    z = q_v[braces.independent] + 1e-4
+    delta = np.asarray(braces.deflection(q, braces.full(z))[0]).ravel()
+    cut = np.asarray(sdev.loop(q, braces.full(z))).ravel()[:12]  # the braces' rows come first
+    np.testing.assert_allclose(delta, cut, atol=1e-8)
