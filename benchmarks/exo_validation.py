@@ -1,7 +1,8 @@
 """Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
-each; with --bushing, a third row with compliant braces (exo.compliant, exo.bushing's stiffness) in place of the rigid
-body cuts, and the figures that compare the two (C, the muscles' elbow torque, the braces' deflection).
+each; with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
+multiplies it) with compliant braces (exo.compliant) in place of the rigid body cuts, and the figures that compare
+them (C, the muscles' elbow torque, the braces' deflection).
 
 Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`, `exomuscle.exo.validation.build`
 with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
@@ -9,7 +10,7 @@ runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It read
 customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
 
     .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--no-codegen]
-                                                  [--bushing] [--json PATH]
+                                                  [--bushing [SCALE ...]] [--json PATH]
 
 --no-codegen evaluates both NLPs' point functions in CasADi's virtual machine (exo.validation.codegen: false); by
 default both are compiled into the shared compile cache, as the pipeline's jobs do.
@@ -36,7 +37,7 @@ from exomuscle.ocp.study_models import prepare_ocp, solver_settings  # noqa: E40
 from exomuscle.exo.validation import load_task  # noqa: E402
 from ocp_speed import study_inputs  # noqa: E402
 
-COLUMNS = [("task", 5), ("cost", 4), ("device", 6), ("intervals", 9), ("variables", 9), ("constraints", 11),
+COLUMNS = [("task", 5), ("cost", 4), ("device", 11), ("intervals", 9), ("variables", 9), ("constraints", 11),
            ("iterations", 10), ("build s", 7), ("solve s", 8), ("s/iteration", 11), ("status", 24)]
 
 
@@ -59,7 +60,8 @@ def main() -> None:
     parser.add_argument("--cost", default="cr", choices=["cr", "fo", "wen"])
     parser.add_argument("--intervals", type=int, default=None, help="default: the config's ocp.n_intervals")
     parser.add_argument("--no-codegen", action="store_true", help="CasADi's virtual machine, no C compile")
-    parser.add_argument("--bushing", action="store_true", help="also solve with compliant braces (exo.bushing)")
+    parser.add_argument("--bushing", type=float, nargs="*", default=None, metavar="SCALE",
+                        help="also solve with compliant braces, exo.bushing's stiffness times each SCALE (default 1)")
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
     record.add_json_option(parser)
     args = parser.parse_args()
@@ -88,7 +90,11 @@ def main() -> None:
         print_row(rows[-1])
         device = with_motors(Device.from_json(device_json), validation["motors"])
         muscle_torque = {"none": rms(ocp.problem.context.muscle_elbow_torque(rows[-1]["solution"])[0])}
-        braces = [("exo", None)] + ([("bushing", Bushing.from_config(config["exo"]["bushing"]))] if args.bushing else [])
+        braces = [("exo", None)]
+        measured = Bushing.from_config(config["exo"]["bushing"])
+        for scale in ([] if args.bushing is None else args.bushing or [1.0]):
+            braces.append((f"bushing×{scale:g}", Bushing(tuple(scale * measured.stiffness[:3]),
+                                                         tuple(scale * measured.stiffness[3:]))))
         for label, bushing in braces:
             ocp, arm, _, compliant = build_with_device(inputs, device, args.cost, *common,
                                                        codegen=not args.no_codegen, bushing=bushing)
@@ -104,11 +110,10 @@ def main() -> None:
             r["c_pct"] = 100.0 * muscle_torque[r["device"]] / muscle_torque["none"]
             print(f"# {r['device']}: C = {r['c_pct']:.3g} % (muscles' elbow torque RMS {muscle_torque[r['device']]:.4g} "
                   f"against {muscle_torque['none']:.4g} N·m without the device)")
-        if args.bushing:
-            r = rows[-1]
-            print(f"# bushing: {r['solve_s'] / rows[1]['solve_s']:.1f}x the rigid braces' solve time; RMS deflection "
-                  + ", ".join(f"{b} {r['brace_deflection_rms_mm'][b]:.2f} mm / {r['brace_rotation_rms_deg'][b]:.2f}°"
-                              for b in r["brace_deflection_rms_mm"]))
+        for r in rows[2:]:
+            print(f"# {r['device']}: {r['solve_s'] / rows[1]['solve_s']:.1f}x the rigid braces' solve time; RMS "
+                  "deflection " + ", ".join(f"{b} {r['brace_deflection_rms_mm'][b]:.2f} mm / "
+                                            f"{r['brace_rotation_rms_deg'][b]:.2f}°" for b in r["brace_deflection_rms_mm"]))
         for r in rows:
             r.pop("solution", None)
     record.write(args.json, "exo_validation", rows)

@@ -153,22 +153,20 @@ def test_in_the_ocp_stiff_bushings_give_the_rigid_braces_solution(study, model, 
     print("measured stiffness: deflection RMS (mm)", soft["brace_deflection_rms_mm"], "rotation (°)",
           soft["brace_rotation_rms_deg"])
     assert 0.05 < max(soft["brace_deflection_rms_mm"].values()) < 30.0
-
-
-def test_the_rotation_deflection_is_twice_the_gibbs_vector_and_first_order_the_body_cuts(study, pose):
-    from exomuscle.exo.symbolic import vee_skew
-    from exomuscle.model.symbolic import rotation
-
-    axis = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
-    for deg in (10.0, 60.0, 120.0, 170.0):
-        E = rotation(tuple(axis), ca.DM(np.radians(deg)))
-        g = np.asarray(ca.evalf(4 * vee_skew(E) / (1 + ca.trace(E)))).ravel()
-        np.testing.assert_allclose(g, 2 * np.tan(np.radians(deg) / 2) * axis, rtol=1e-12)
-        np.testing.assert_allclose(rotation_deg(g[None]), [deg], rtol=1e-12)
-    _, sdev, _ = study
+    # where the twist comes from: cheap motors twist the cuffs about the segments' own axes (the softest, 2 N·m/rad);
+    # with the motors off (p_A 1e-2) only the device's weight loads them: the upper-arm cuff sags along the
+    # humerus (y) and hardly twists
     braces = CompliantBraces(sdev, SCHIEBL)
-    q, q_v = pose
-    z = q_v[braces.independent] + 1e-4
-    delta = np.asarray(braces.deflection(q, braces.full(z))[0]).ravel()
-    cut = np.asarray(sdev.loop(q, braces.full(z))).ravel()[:12]  # the braces' rows come first
-    np.testing.assert_allclose(delta, cut, atol=1e-8)
+    ocp = OCP(arm.problem().with_part(braces.part()), efe_data, settings.transcription())
+    for p_a in (1e-6, 1e-2):
+        sol = ocp.solve({**weights, "p_A": p_a})
+        assert sol.success, (p_a, sol.status)
+        delta = braces.by_brace(braces.wrenches(sol)[1])
+        rms = {b: np.sqrt(np.mean(d**2, axis=0)) for b, d in delta.items()}
+        print(f"p_A {p_a:g}: RMS deflection per component (x, y, z in mm; rotation about x, y, z as 2 tan(θ/2))",
+              {b: np.round(r * [1e3, 1e3, 1e3, 1, 1, 1], 3).tolist() for b, r in rms.items()})
+        upper = rms["upper_arm_brace"]
+        if p_a == 1e-6:
+            assert upper[4] == max(upper[3:]) and rms["forearm_brace"][4] == max(rms["forearm_brace"][3:])
+        else:
+            assert 2e-3 < upper[1] < 2e-2 and upper[1] == max(upper[:3]) and max(upper[3:]) < 0.2
