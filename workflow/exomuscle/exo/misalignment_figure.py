@@ -78,8 +78,9 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
         axes[0, j].set_title(f"{axis}: {line}", fontsize=9)
         axes[-1, j].set_xlabel("offset (mm)" if column == "offset_mm" else "offset (°)")
     axes[0, 0].legend(fontsize=6)
-    fig.suptitle("device axes off the anatomical axes (dashed: the study's C; dotted: without the device; "
-                 "red rings: solve not converged)", fontsize=8)
+    compliant = "; dash-dotted, open: compliant braces" if (table["braces"] != RIGID).any() else ""
+    fig.suptitle("device axes off the anatomical axes (dashed: the study's C; dotted: without the device"
+                 f"{compliant}; red rings: solve not converged)", fontsize=8)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(out, dpi=dpi)
