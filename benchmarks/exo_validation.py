@@ -1,8 +1,9 @@
 """Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
 each; with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
-multiplies it) with compliant braces (exo.compliant) in place of the rigid body cuts, and the figures that compare
-them (C, the muscles' elbow torque, the braces' deflection).
+multiplies it) with compliant braces (exo.compliant) in place of the rigid body cuts, each started from the rigid
+braces' solution as the pipeline's solves are, and the figures that compare them (C, the muscles' elbow torque, the
+braces' deflection).
 
 Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`, `exomuscle.exo.validation.build`
 with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
@@ -98,7 +99,9 @@ def main() -> None:
         for label, bushing in braces:
             ocp, arm, _, compliant = build_with_device(inputs, device, args.cost, *common,
                                                        codegen=not args.no_codegen, bushing=bushing)
-            sol = ocp.solve({**weights, "p_A": validation["motor_weight"]})
+            # compliant braces start from the rigid braces' solution, as the pipeline's jobs do
+            start = None if compliant is None else compliant.warm_start(ocp, rows[1]["solution"])
+            sol = ocp.solve({**weights, "p_A": validation["motor_weight"]}, warm_start=start)
             rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
             print_row(rows[-1])
             muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])

@@ -112,3 +112,10 @@ emg:
   grip_markers: [INDEX, LASTC]
   costs: [cr, fo, wen]
   weights: forces               # forces.weights: the calibration's optimum
+
+# The exoskeleton is customised on one subject: ES and ZC are SLT_RD's recordings, AR is ADL007's, so the device is
+# fitted over ES and ZC (exo.tasks; mixing subjects stops with an error naming both models). The wu_bioptim files'
+# SCAP_AA sits at the trigonum spinae (resources/markersets/wu_bioptim.yaml says why): the shoulder distances use it.
+exo:
+  tasks: [es, zc]
+  customisation: {landmarks: {c7: C7, ts: SCAP_AA}}

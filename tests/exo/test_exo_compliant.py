@@ -170,3 +170,41 @@ def test_in_the_ocp_stiff_bushings_give_the_rigid_braces_solution(study, model, 
             assert upper[4] == max(upper[3:]) and rms["forearm_brace"][4] == max(rms["forearm_brace"][3:])
         else:
             assert 2e-3 < upper[1] < 2e-2 and upper[1] == max(upper[:3]) and max(upper[3:]) < 0.2
+
+
+@pytest.mark.slow
+def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimum(study, model, efe_data):
+    """AMM, Crowninshield, the study's weights, E.FE on 6 intervals, measured stiffness: from the declared initial
+    guess IPOPT ends in a local optimum (C 69 %); started from the rigid braces' solution (CompliantBraces.
+    warm_start, what the pipeline does) it ends lower (C 48 %), in fewer iterations."""
+    from exomuscle.exo.part import device_part
+    from exomuscle.ocp.engine import OCP
+    from exomuscle.ocp.study_models import OCPSettings, StudyModel
+
+    _, sdev, _ = study
+    settings = OCPSettings(model="amm", cost="cr", n_intervals=6, codegen=False)
+    arm = StudyModel(model, settings)
+    weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9, "p_A": 1e-6}
+    reference = OCP(arm.problem(), efe_data, settings.transcription()).solve(
+        {k: weights[k] for k in ("p_T", "p_Q", "p_Mu")})
+    rigid = OCP(arm.problem().with_part(device_part(sdev)), efe_data, settings.transcription()).solve(weights)
+    braces = CompliantBraces(sdev, SCHIEBL)
+    ocp = OCP(arm.problem().with_part(braces.part()), efe_data, settings.transcription())
+    cold = ocp.solve(weights)
+    warm = ocp.solve(weights, warm_start=braces.warm_start(ocp, rigid))
+    assert reference.success and rigid.success and cold.success and warm.success
+
+    def c_pct(sol):
+        return 100 * np.sqrt(np.mean(arm.muscle_elbow_torque(sol)[0] ** 2) /
+                             np.mean(arm.muscle_elbow_torque(reference)[0] ** 2))
+
+    def objective(sol):
+        t = sol.terms
+        return 7.3e3 * t["T"] + 1.5e-5 * t["Q"] + 8.9e-9 * t["Mu"] + 1e-6 * t["A"] + 1e-3 * t["dF"]
+
+    print(f"C: rigid {c_pct(rigid):.2f} %, compliant from the guess {c_pct(cold):.2f} % ({cold.iterations} it, "
+          f"objective {objective(cold):.6g}), from the rigid solution {c_pct(warm):.2f} % ({warm.iterations} it, "
+          f"{objective(warm):.6g})")
+    assert objective(warm) < objective(cold)
+    assert warm.iterations < cold.iterations
+    assert c_pct(warm) == pytest.approx(48.1, abs=1.0)

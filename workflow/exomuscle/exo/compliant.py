@@ -222,6 +222,23 @@ class CompliantBraces:
                     dynamics=dynamics, constraints=constraints,
                     responses=(motors.responses, self.deflection_responses))
 
+    def warm_start(self, ocp, rigid) -> dict:
+        """A start for `ocp` (this part's problem) from a solution with rigid braces of the same problem: every block
+        they share, the device's coordinates, velocities and accelerations restricted to the independent ones.
+
+        Why: with soft braces the force sharing is flat and has local optima. On E.FE (AMM, Crowninshield, study
+        weights) the declared initial guess ended at C = 69 % after 148 iterations. Started from the rigid braces'
+        solution, or by continuation from stiffer bushings, it ended at 48 % after 80, with a 0.2 % lower objective
+        (tests/exo/test_exo_compliant.py)."""
+        guess = ocp.unpack(ocp.initial_guess())
+        source = rigid.trajectory
+        for kind in ("nodes", "points", "controls", "parameters"):
+            mine, theirs = getattr(guess, kind), getattr(source, kind)
+            for name in mine:
+                if name in theirs:
+                    mine[name][:] = theirs[name][self.independent] if name in ("q_E", "qd_E", "qdd_E") else theirs[name]
+        return {"x": ocp.pack(guess)}
+
     # --- what a solution gives ----------------------------------------------------------------------------------
     def device_coordinates(self, sol) -> np.ndarray:
         """q_E (P, n_v) at the collocation points."""

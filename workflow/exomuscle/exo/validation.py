@@ -205,10 +205,21 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
-    (exo.compliant) in place of the rigid body cuts."""
+    (exo.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem
+    (stats.json's started_from records that solve)."""
     ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,
                                       codegen, bushing)
-    sol = ocp.solve({**weights, "p_A": motor_weight})
+    weights = {**weights, "p_A": motor_weight}
+    start, started = None, None
+    if compliant is not None:  # from the rigid braces' solution (CompliantBraces.warm_start says why)
+        rigid_ocp = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen)[0]
+        rigid = rigid_ocp.solve(weights)
+        started = {"from": "rigid braces", "status": rigid.status, "iterations": rigid.iterations,
+                   "wall_s": rigid.wall_s, "used": rigid.success}
+        start = compliant.warm_start(ocp, rigid) if rigid.success else None
+        log.info("%s %s: the rigid braces' solve to start from: %s, %d iterations", task, cost, rigid.status,
+                 rigid.iterations)
+    sol = ocp.solve(weights, warm_start=start)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     states, controls = state_table(ocp, sol), control_table(ocp, sol)
@@ -220,7 +231,8 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     write_table_csv(out / "braces.csv", braces)
     by_brace = braces.groupby("brace")
     extra = {"variant": f"amm-{cost}", "weights_source": weights_source,
-             "braces": BUSHING if compliant else RIGID, "bushing": dataclasses.asdict(bushing) if compliant else None, "cocontraction": cocontraction(moments, forces),
+             "braces": BUSHING if compliant else RIGID, "bushing": dataclasses.asdict(bushing) if compliant else None,
+             "started_from": started, "cocontraction": cocontraction(moments, forces),
              "device_motors": {m.name: m.catalogue_model for m in device.motors},
              "muscle_elbow_torque_rms_nm": rms(moments["net"]),
              "elbow_motor_torque_rms_nm": rms(motors[f"{ELBOW_MOTOR}_motor_torque_nm"]),
