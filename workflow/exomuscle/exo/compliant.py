@@ -46,8 +46,6 @@ from exomuscle.exo.symbolic import SymbolicDevice, vee_skew
 from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Dynamics, Part, PathConstraint
 
 RIGID, BUSHING = "rigid", "bushing"
-BRACE_MODELS = (RIGID, BUSHING)
-AXES = ("x", "y", "z")
 COUPLING_TOLERANCE = 1e-9  # |h_int(T z)|∞ at the random check configurations (m)
 
 

@@ -79,8 +79,9 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
         axes[-1, j].set_xlabel("offset (mm)" if column == "offset_mm" else "offset (°)")
     axes[0, 0].legend(fontsize=6)
     compliant = "; dash-dotted, open: compliant braces" if (table["braces"] != RIGID).any() else ""
-    fig.suptitle("device axes off the anatomical axes (dashed: the study's C; dotted: without the device"
-                 f"{compliant}; red rings: solve not converged)", fontsize=8)
+    # two lines: one would be wider than a two-column figure
+    fig.suptitle("device axes off the anatomical axes\n(dashed: the study's C; dotted: without the device"
+                 f"{compliant};\nred rings: solve not converged)", fontsize=8)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(out, dpi=dpi)
