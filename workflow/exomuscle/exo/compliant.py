@@ -20,7 +20,8 @@ Why quasi-static, not the device's own states: with bushings of the measured sti
 are at 10-15 Hz (ω h ≈ 4-6 on the default grid), and with states q_E, q̇_E the collocation does not resolve them:
 the motor torques alternate between neighbouring points and the user's residual torques depend on the grid. A
 prototype on E.FE with bushings 1000 times stiffer than measured (so nearly rigid) gave Q 6.6 times the rigid braces'
-on 4 intervals and 1.8 times on 12, where the quasi-static form gives the rigid braces' solution.
+on 4 intervals and 1.8 times on 12, where the quasi-static form gives the rigid braces' solution (the prototype was
+not kept, so those two figures cannot be rerun).
 
 The device's internal loop (the four-bar's ball cut) stays rigid. It is a parallelogram, so its coordinates are a
 linear function of the others: q_E = T z (`internal_coupling`, checked at random configurations), and the variables
