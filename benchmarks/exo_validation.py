@@ -2,8 +2,8 @@
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
 each; with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
 multiplies it) with compliant braces (exo.compliant) in place of the rigid body cuts, each started from the rigid
-braces' solution as the pipeline's solves are, and the figures that compare them (C, the muscles' elbow torque, the
-braces' deflection).
+braces' solution through exo.bushing's continuation as the pipeline's solves are, and the figures that compare them
+(C, the muscles' elbow torque, the braces' deflection).
 
 Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`, `exomuscle.exo.validation.build`
 with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
@@ -11,7 +11,7 @@ runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It read
 customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
 
     .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--no-codegen]
-                                                  [--bushing [SCALE ...]] [--json PATH]
+                                                  [--bushing [SCALE ...]] [--device JSON] [--json PATH]
 
 --no-codegen evaluates both NLPs' point functions in CasADi's virtual machine (exo.validation.codegen: false); by
 default both are compiled into the shared compile cache, as the pipeline's jobs do.
@@ -26,6 +26,7 @@ os.environ["OPENBLAS_NUM_THREADS"] = "1"
 import argparse  # noqa: E402
 import dataclasses  # noqa: E402
 import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 import record  # noqa: E402
 from exomuscle.core.config import load_config  # noqa: E402
@@ -64,12 +65,15 @@ def main() -> None:
     parser.add_argument("--bushing", type=float, nargs="*", default=None, metavar="SCALE",
                         help="also solve with compliant braces, exo.bushing's stiffness times each SCALE (default 1)")
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
+    parser.add_argument("--device", default=None, help="the device's JSON (default: results/exo/<study>/device.json; "
+                        "a misalignment sweep's misalignment/<group>/<offset>/device.json for a misaligned one)")
     record.add_json_option(parser)
     args = parser.parse_args()
     config = load_config(args.config)
-    device_json = REPO_ROOT / "results" / "exo" / config["study"] / "device.json"
+    device_json = Path(args.device) if args.device else REPO_ROOT / "results" / "exo" / config["study"] / "device.json"
     if not device_json.exists():
-        sys.exit(f"missing {device_json}: run `.venv/bin/snakemake --cores 1 {device_json.relative_to(REPO_ROOT)}`")
+        sys.exit(f"missing {device_json}: run `.venv/bin/snakemake --cores 1 results/exo/{config['study']}/device.json` "
+                 "(or the sweep's exo_misaligned_device job)")
     solver_cfg = {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
     if args.intervals:
         solver_cfg["n_intervals"] = args.intervals
@@ -94,19 +98,23 @@ def main() -> None:
         braces = [("exo", None)]
         measured = Bushing.from_config(config["exo"]["bushing"])
         for scale in ([] if args.bushing is None else args.bushing or [1.0]):
-            braces.append((f"bushing×{scale:g}", Bushing(tuple(scale * measured.stiffness[:3]),
-                                                         tuple(scale * measured.stiffness[3:]))))
+            braces.append((f"bushing×{scale:g}", dataclasses.replace(measured.scaled(scale),
+                                                                     continuation=measured.continuation)))
         for label, bushing in braces:
             ocp, arm, _, compliant = build_with_device(inputs, device, args.cost, *common,
                                                        codegen=not args.no_codegen, bushing=bushing)
-            # compliant braces start from the rigid braces' solution, as the pipeline's jobs do
-            start = None if compliant is None else compliant.warm_start(ocp, rows[1]["solution"])
-            sol = ocp.solve({**weights, "p_A": validation["motor_weight"]}, warm_start=start)
+            device_weights = {**weights, "p_A": validation["motor_weight"]}
+            if compliant is None:
+                sol, steps = ocp.solve(device_weights), []
+            else:  # from the rigid braces' solution through exo.bushing's continuation, as the pipeline's jobs do
+                sol, steps = compliant.solve(ocp, device_weights, rows[1]["solution"])
             rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
             print_row(rows[-1])
             muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])
             if compliant is not None:
-                rows[-1].update(compliant.deflection_responses(sol))
+                rows[-1].update(compliant.deflection_responses(sol), continuation=steps)
+                print("#   continuation: " + ", ".join(f"×{s['stiffness_factor']:g} {s['iterations']} it "
+                                                        f"{s['wall_s']:.1f} s {s['status']}" for s in steps))
         print(f"# with the device: {rows[1]['solve_s'] / rows[0]['solve_s']:.1f}x the solve time, "
               f"{rows[1]['build_s'] / rows[0]['build_s']:.1f}x the build time")
         for r in rows[1:]:

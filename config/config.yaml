@@ -241,6 +241,7 @@ exo:
   bushing:
     translational_stiffness_n_per_m: [3700.0, 2250.0, 3150.0]
     rotational_stiffness_nm_per_rad: [10.6, 2.0, 12.0]
+    continuation: [100.0, 10.0]
   sizing:
     enabled: false
     run: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]

@@ -1326,12 +1326,17 @@ properties:
             maxItems: 3
             default: [3700.0, 2250.0, 3150.0]
           rotational_stiffness_nm_per_rad:
-            description: Rotational stiffness about x, y, z (N·m/rad; small rotations, as the sin-angle vector of the relative rotation).
+            description: Rotational stiffness about x, y, z (N·m/rad; of the rotation measure 2 tan(θ/2)·axis, which is the rotation vector for small rotations).
             type: array
             items: {type: number, minimum: 0}
             minItems: 3
             maxItems: 3
             default: [10.6, 2.0, 12.0]
+          continuation:
+            description: "Factors on the stiffness a compliant solve steps down through before the stiffness itself, in decreasing order, each > 1 (e.g. [100, 10] - 100 times, then 10 times, then exo.bushing's own). The first starts from the rigid braces' solution of the same problem, each next from the last one that converged (primal-dual). The stiffness is an NLP parameter, so the steps rebuild nothing. Empty - straight from the rigid braces' solution. config/README.md (exo.bushing) has what it changes."
+            type: array
+            items: {type: number, exclusiveMinimum: 1}
+            default: [100.0, 10.0]
       sizing:
         description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing*): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
         type: object

@@ -1,12 +1,14 @@
 """Compliant braces (exo.compliant): the four-bar's linear coupling, the bushings' forces as the gradient of their
 potential (finite differences), and, as the bushings stiffen, the user's load tending to the rigid coordinate
 partitioning's Bᵀ(ID_e − S Q_A − Q_springs) (exo.loop, an independent implementation)."""
+import dataclasses
+
 import casadi as ca
 import numpy as np
 import pytest
 from exo_fixtures import GRAVITY, study  # noqa: F401  (fixture)
 from exomuscle.exo.architecture import DIRECT, study_device
-from exomuscle.exo.compliant import Bushing, CompliantBraces, internal_coupling, rotation_deg
+from exomuscle.exo.compliant import STIFFNESS, Bushing, CompliantBraces, internal_coupling, rotation_deg
 from exomuscle.exo.symbolic import SymbolicDevice
 from exomuscle.ocp.parts import APPLIED, Point
 from exomuscle.recordings.synthetic import joint_trajectory
@@ -42,6 +44,11 @@ def test_bushing_config_names_the_bad_key():
         Bushing.from_config({**good, "translational_stiffness_n_per_m": [1, -2, 3]})
     with pytest.raises(ValueError, match="> 0"):
         Bushing.from_config({**good, "rotational_stiffness_nm_per_rad": [0, 1, 1]})
+    assert Bushing.from_config({**good, "continuation": [100, 10]}).continuation == (100.0, 10.0)
+    assert Bushing.from_config({**good, "continuation": [100, 10]}).scaled(2.0).stiffness.tolist() == [2, 4, 6, 2, 2, 2]
+    for bad in ([10, 100], [100, 1], [0.5]):
+        with pytest.raises(ValueError, match="exo.bushing.continuation"):
+            Bushing.from_config({**good, "continuation": bad})
 
 
 def _independent(sdev):
@@ -65,7 +72,7 @@ def test_the_bushing_forces_are_the_gradient_of_their_potential(study, pose):
     q, q_v = pose
     rng = np.random.default_rng(1)
     z = q_v[braces.independent] + rng.normal(scale=0.01, size=len(braces.independent))
-    K = np.asarray(braces.K).ravel()
+    K = braces.K
 
     def potential(q_u, z_):
         delta = np.asarray(braces.deflection(q_u, braces.full(z_))[0]).ravel()
@@ -99,18 +106,18 @@ def test_stiff_bushings_carry_to_the_user_what_the_rigid_partitioning_does(study
         n_z = len(braces.independent)
         symbols = {"q": ca.SX.sym("q", 12), "q_E": ca.SX.sym("z", n_z), "qd_E": ca.SX.sym("zd", n_z),
                    "qdd_E": ca.SX.sym("zdd", n_z), "Q_A": ca.SX.sym("Q_A", 5)}
-        pt = Point(symbols, {"gravity": 3}, ca.SX.sym("w"))
+        pt = Point(symbols, {"gravity": 3}, ca.SX.sym("w"), {STIFFNESS: braces.K.size})
         eom = next(c for c in part.constraints if c.name == "device_equations_of_motion").expression(pt)
         on_user = next(d for d in part.dynamics if d.kind == APPLIED).force(pt)
         z = symbols["q_E"]
-        values = {"q": q, "qd_E": np.zeros(n_z), "qdd_E": np.zeros(n_z), "Q_A": tau}
-        others = [symbols[k] for k in values]
-        newton = ca.rootfinder("equilibrium", "newton", {"x": z, "p": ca.vertcat(*others, pt.data("gravity")),
-                                                         "g": eom}, {"abstol": 1e-7, "max_iter": 100, "error_on_fail": False})
-        p = np.concatenate([*values.values(), GRAVITY])
+        values = {"q": q, "qd_E": np.zeros(n_z), "qdd_E": np.zeros(n_z), "Q_A": tau, "gravity": GRAVITY,
+                  STIFFNESS: braces.K}
+        others = [symbols[k] for k in values if k in symbols] + [pt.data("gravity"), pt.constant(STIFFNESS)]
+        newton = ca.rootfinder("equilibrium", "newton", {"x": z, "p": ca.vertcat(*others), "g": eom},
+                               {"abstol": 1e-7, "max_iter": 100, "error_on_fail": False})
+        p = np.concatenate(list(values.values()))
         z_eq = np.asarray(newton(z_eq, p)).ravel()
-        load = np.asarray(ca.Function("f", [z, *others, pt.data("gravity")], [on_user])(z_eq, *values.values(),
-                                                                                          GRAVITY)).ravel()
+        load = np.asarray(ca.Function("f", [z, *others], [on_user])(z_eq, *values.values())).ravel()
         errors.append(np.abs(-load - rigid).max())  # applied to the user = −(what the device adds to its equation)
         deflections.append(np.abs(np.asarray(braces.deflection(q, braces.full(z_eq))[0])).max())
     errors, deflections = errors[::-1], deflections[::-1]
@@ -208,3 +215,13 @@ def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimu
     assert objective(warm) < objective(cold)
     assert warm.iterations < cold.iterations
     assert c_pct(warm) == pytest.approx(48.1, abs=1.0)
+    # what the pipeline does (exo.bushing.continuation [100, 10]): the stiffness, an NLP parameter of this one build,
+    # stepped down from the rigid solution, each step primal-dual from the last; it ends at the same optimum
+    stepped = CompliantBraces(sdev, dataclasses.replace(SCHIEBL, continuation=(100.0, 10.0)))
+    sol, steps = stepped.solve(ocp, weights, rigid)
+    print("continuation ×100, ×10, ×1:", [(s["stiffness_factor"], s["iterations"]) for s in steps],
+          f"C {c_pct(sol):.2f} %, objective {objective(sol):.6g}")
+    assert [s["stiffness_factor"] for s in steps] == [100.0, 10.0, 1.0] and all(s["success"] for s in steps)
+    assert sol.constants == {STIFFNESS: SCHIEBL.stiffness.tolist() * 2}
+    assert objective(sol) == pytest.approx(objective(warm), rel=1e-5)
+    assert c_pct(sol) == pytest.approx(c_pct(warm), abs=0.1)

@@ -69,7 +69,7 @@ def test_structured_derivatives_equal_casadis(model, efe_data, rng, model_name, 
         for name in ("jac_g", "grad_f"):
             for a, b in zip(ours[name](x, p), auto[name](x, p)):
                 assert relative_error(a, b) < 1e-8, name
-        assert relative_error(fast.terms_fn(x), plain.terms_fn(x)) < 1e-12
+        assert relative_error(list(fast.term_values(x).values()), list(plain.term_values(x).values())) < 1e-12
 
 
 def test_compiled_point_functions_match_the_virtual_machine(model, efe_data, rng):

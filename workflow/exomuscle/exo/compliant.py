@@ -29,7 +29,9 @@ are the independent z. Tᵀ removes the cut's reaction from the equations (h_int
 The direct flexion drive has no internal loop (T = I).
 
 The stiffness is that of the upper-arm physical interface measured by Schiebl et al. 2025 (config/README.md,
-exo.bushing); the forearm brace gets the same figures, as no measurement of a forearm interface is at hand.
+exo.bushing); the forearm brace gets the same figures, as no measurement of a forearm interface is at hand. It enters
+the NLP as a parameter (the part's constant STIFFNESS), so a solve can step it down from a stiff, nearly rigid
+bushing to the measured one on one build (`CompliantBraces.solve`, exo.bushing.continuation).
 """
 from __future__ import annotations
 
@@ -44,29 +46,34 @@ from exomuscle.exo.motors import MotorSpec
 from exomuscle.exo.part import Motors, _Guess
 from exomuscle.exo.definition import Cut
 from exomuscle.exo.symbolic import SymbolicDevice, vee_skew
-from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Dynamics, Part, PathConstraint
+from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Constant, Dynamics, Part, PathConstraint
 
 RIGID, BUSHING = "rigid", "bushing"
+STIFFNESS = "bushing_stiffness"  # the part's constant: K (6 per brace), an NLP parameter, so continuation rebuilds nothing
 COUPLING_TOLERANCE = 1e-9  # |h_int(T z)|∞ at the random check configurations (m)
 
 
 @dataclass(frozen=True)
 class Bushing:
     """A linear bushing's diagonal stiffness in the segment's frame (x, y, z): translational (N/m) and rotational
-    (N·m/rad). No damping: with a quasi-static deflection (δ̇ = 0) it would have no effect."""
+    (N·m/rad). No damping: with a quasi-static deflection (δ̇ = 0) it would have no effect. `continuation`: the
+    factors on that stiffness a solve steps down through from the rigid braces' solution before the stiffness itself
+    (e.g. (100, 10)), each solve starting from the last (CompliantBraces.warm_start says why)."""
 
     translational_stiffness: tuple[float, float, float]
     rotational_stiffness: tuple[float, float, float]
+    continuation: tuple[float, ...] = ()
 
     KEYS = {"translational_stiffness_n_per_m": "translational_stiffness",
             "rotational_stiffness_nm_per_rad": "rotational_stiffness"}
+    OPTIONAL = ("continuation",)
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> "Bushing":
         """From `exo.bushing` (three numbers per key); a clear error naming the key otherwise."""
-        unknown = set(cfg) - set(cls.KEYS)
+        unknown = set(cfg) - set(cls.KEYS) - set(cls.OPTIONAL)
         if unknown:
-            raise KeyError(f"exo.bushing: unknown keys {sorted(unknown)}; known: {sorted(cls.KEYS)}")
+            raise KeyError(f"exo.bushing: unknown keys {sorted(unknown)}; known: {sorted([*cls.KEYS, *cls.OPTIONAL])}")
         values = {}
         for key, field_name in cls.KEYS.items():
             if key not in cfg:
@@ -78,7 +85,11 @@ class Bushing:
         missing = [k for k in cls.KEYS if k not in cfg]
         if missing:
             raise KeyError(f"exo.bushing: {', '.join(missing)} missing")
-        bushing = cls(**values)
+        factors = tuple(float(v) for v in cfg.get("continuation", ()))
+        if any(not np.isfinite(f) or f <= 1.0 for f in factors) or list(factors) != sorted(factors, reverse=True):
+            raise ValueError(f"exo.bushing.continuation: {list(cfg['continuation'])} must be factors > 1 in "
+                             f"decreasing order (the stiffness steps down to exo.bushing's own)")
+        bushing = cls(**values, continuation=factors)
         if min(bushing.stiffness) <= 0:
             raise ValueError("exo.bushing: every stiffness must be > 0 (a zero one leaves the device free to drift)")
         return bushing
@@ -86,6 +97,11 @@ class Bushing:
     @property
     def stiffness(self) -> np.ndarray:
         return np.r_[self.translational_stiffness, self.rotational_stiffness]
+
+    def scaled(self, factor: float) -> "Bushing":
+        """The same bushing `factor` times stiffer (no continuation of its own)."""
+        return Bushing(tuple(factor * np.asarray(self.translational_stiffness)),
+                       tuple(factor * np.asarray(self.rotational_stiffness)))
 
 
 def internal_coupling(sdev: SymbolicDevice, samples: int = 20, seed: int = 0) -> tuple[np.ndarray, list[int]]:
@@ -155,16 +171,21 @@ class CompliantBraces:
         q, qd = ca.vertcat(sdev.q_u, sdev.q_v), ca.vertcat(qd_u, qd_v)
         self.bias = ca.Function("brace_bias", [sdev.q_u, sdev.q_v, qd_u, qd_v],
                                 [ca.jtimes(ca.jtimes(h_b, q, qd), q, qd)])  # γ_b: δ̈ = h_u q̈ + h_v q̈_E + γ_b
-        self.K = ca.DM(np.tile(bushing.stiffness, len(self.braces)))
+        self.K = np.tile(bushing.stiffness, len(self.braces))  # the default of the part's constant STIFFNESS
 
     def full(self, z):
         """q_E (n_v) from the independent coordinates z (n_z): symbolic or numeric, one configuration."""
         return ca.DM(self.T) @ z if isinstance(z, (ca.SX, ca.MX)) else self.T @ np.asarray(z, float)
 
-    def wrench(self, q, z):
-        """(w, h_u, h_v) at one configuration: the braces' wrench on the user (K δ, stacked 6 per brace)."""
+    def wrench(self, q, z, K=None):
+        """(w, h_u, h_v) at one configuration: the braces' wrench on the user (K δ, stacked 6 per brace), with the
+        bushing's stiffness unless K is given (the part's constant, symbolic)."""
         delta, h_u, h_v = self.deflection(q, self.full(z))
-        return self.K * delta, h_u, h_v
+        return (ca.DM(self.K) if K is None else K) * delta, h_u, h_v
+
+    def stiffness(self, factor: float = 1.0) -> dict[str, np.ndarray]:
+        """OCP.solve's `constants` for the bushing `factor` times stiffer than its own."""
+        return {STIFFNESS: factor * self.K}
 
     def part(self, name: str = "exoskeleton", springs=None, catalogue: Mapping[str, MotorSpec] | None = None,
              motor_weight: str = "p_A", velocity_bound: float = 20.0) -> Part:
@@ -190,7 +211,7 @@ class CompliantBraces:
             return T @ pt[label]
 
         def wrench(pt):
-            return self.wrench(pt["q"], pt["q_E"])
+            return self.wrench(pt["q"], pt["q_E"], pt.constant(STIFFNESS))
 
         def velocity(pt):
             _, h_u, h_v = wrench(pt)
@@ -219,7 +240,8 @@ class CompliantBraces:
         dynamics = (Dynamics(f"{name}_bushings", APPLIED, lambda pt: -wrench(pt)[1].T @ wrench(pt)[0]),)
         return Part(name, algebraic=blocks, controls=motors.controls(), terms=motors.terms(motor_weight),
                     dynamics=dynamics, constraints=constraints,
-                    responses=(motors.responses, self.deflection_responses))
+                    responses=(motors.responses, self.deflection_responses),
+                    constants=(Constant(STIFFNESS, self.K),))
 
     def warm_start(self, ocp, rigid) -> dict:
         """A start for `ocp` (this part's problem) from a solution with rigid braces of the same problem: every block
@@ -238,6 +260,22 @@ class CompliantBraces:
                     mine[name][:] = theirs[name][self.independent] if name in ("q_E", "qd_E", "qdd_E") else theirs[name]
         return {"x": ocp.pack(guess)}
 
+    def solve(self, ocp, weights: Mapping[str, float], rigid=None, primal_dual: bool = True):
+        """`ocp` (this part's problem) solved at the bushing's stiffness, stepping down through its continuation
+        factors first: the stiffest from `rigid` (a rigid braces' solution of the same problem; None or failed: the
+        declared guess), each next one from the last that converged (`primal_dual`: with its multipliers and
+        IPOPT's warm-start options, else its primal values only). The stiffness is the part's constant, so no step
+        rebuilds the NLP. Returns the last solution and one record per step (factor, status, iterations, wall_s)."""
+        start = self.warm_start(ocp, rigid) if rigid is not None and rigid.success else None
+        steps = []
+        for factor in (*self.bushing.continuation, 1.0):
+            sol = ocp.solve(weights, warm_start=start, constants=self.stiffness(factor))
+            steps.append({"stiffness_factor": factor, "status": sol.status, "iterations": sol.iterations,
+                          "wall_s": sol.wall_s, "success": sol.success})
+            if sol.success:
+                start = sol.primal_dual if primal_dual else {"x": sol.w}
+        return sol, steps
+
     # --- what a solution gives ----------------------------------------------------------------------------------
     def device_coordinates(self, sol) -> np.ndarray:
         """q_E (P, n_v) at the collocation points."""
@@ -248,7 +286,7 @@ class CompliantBraces:
         traj = sol.trajectory
         q, z = traj.points["q"].T, traj.points["q_E"].T
         delta = np.array([np.asarray(self.deflection(q[i], self.T @ z[i])[0]).ravel() for i in range(len(q))])
-        return delta * np.asarray(self.K).ravel(), delta
+        return delta * np.asarray(sol.constants.get(STIFFNESS, self.K)), delta
 
     def by_brace(self, stacked: np.ndarray) -> dict[str, np.ndarray]:
         """Split (P, 6 per brace) into brace name -> (P, 6)."""

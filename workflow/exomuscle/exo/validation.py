@@ -205,21 +205,26 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
-    (exo.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem
-    (stats.json's started_from records that solve)."""
+    (exo.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem through
+    exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve)."""
     ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,
                                       codegen, bushing)
     weights = {**weights, "p_A": motor_weight}
-    start, started = None, None
+    started = None
     if compliant is not None:  # from the rigid braces' solution (CompliantBraces.warm_start says why)
         rigid_ocp = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen)[0]
         rigid = rigid_ocp.solve(weights)
         started = {"from": "rigid braces", "status": rigid.status, "iterations": rigid.iterations,
                    "wall_s": rigid.wall_s, "used": rigid.success}
-        start = compliant.warm_start(ocp, rigid) if rigid.success else None
         log.info("%s %s: the rigid braces' solve to start from: %s, %d iterations", task, cost, rigid.status,
                  rigid.iterations)
-    sol = ocp.solve(weights, warm_start=start)
+        sol, steps = compliant.solve(ocp, weights, rigid)
+        started["continuation"] = steps
+        for step in steps:
+            log.info("%s %s: bushings ×%g: %s, %d iterations, %.1f s", task, cost, step["stiffness_factor"],
+                     step["status"], step["iterations"], step["wall_s"])
+    else:
+        sol = ocp.solve(weights)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     states, controls = state_table(ocp, sol), control_table(ocp, sol)

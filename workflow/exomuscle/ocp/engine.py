@@ -1,8 +1,8 @@
 """The optimal control engine: a declared problem (ocp.parts) on a task's motion, built once, solved many times.
 
-The weights of the objective terms are NLP parameters, so one build serves every design point, a warm start
-from a previous solution, or a process-pool worker that solves point after point (each worker builds its own:
-CasADi objects are never pickled between processes). IPOPT's options are, from the bottom up: ours
+The weights of the objective terms are NLP parameters (and after them the parts' constants, such as a bushing's
+stiffness), so one build serves every design point, a warm start from a previous solution, or a process-pool worker
+that solves point after point (each worker builds its own: CasADi objects are never pickled between processes). IPOPT's options are, from the bottom up: ours
 (`DEFAULT_IPOPT`), the composition's (`Problem.ipopt`), the warm-start ones, and the user's
 (`Transcription.ipopt`, the config's `ocp.ipopt`).
 """
@@ -13,6 +13,7 @@ import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -98,7 +99,7 @@ class OCP:
         channels = {k: np.asarray(v) for k, v in self.sample.items() if k != "time"}
         self.point_functions = PointFunctions(problem, self.layout, {k: v.shape[1] for k, v in channels.items()})
         w = ca.MX.sym("w", self.layout.n_w)
-        p = ca.MX.sym("p", len(problem.objective_terms))
+        p = ca.MX.sym("p", len(problem.objective_terms) + sum(c.size for c in problem.constants))
         nlp = Collocation(problem, self.layout, self.grid, self.point_functions, channels, w, p)
         self.collocation = nlp
         opts = {"ipopt": self.ipopt_options(), "print_time": False, "record_time": True}
@@ -119,7 +120,7 @@ class OCP:
         self._opts = opts
         self.solver = ca.nlpsol("ocp", "ipopt", self.nlp, opts)
         self._warm_solver = None  # created on the first warm start (nlpsol options are fixed at creation)
-        self.terms_fn = ca.Function("terms", [w], [nlp.terms])
+        self._terms_fn = ca.Function("terms", [w, p], [nlp.terms])  # p for the constants (weights unused)
         self._initial = self.layout.initial_guess(data.at)
         first, last = self._initial.matrices["X"][:, 0], self._initial.matrices["X"][:, -1]
         lower, upper = (np.concatenate([getattr(b, k) for b in problem.states]) for k in ("lower", "upper"))
@@ -132,6 +133,10 @@ class OCP:
     @property
     def weight_names(self) -> tuple[str, ...]:
         return self.problem.weights
+
+    @property
+    def constant_names(self) -> tuple[str, ...]:
+        return tuple(c.name for c in self.problem.constants)
 
     @property
     def term_names(self) -> tuple[str, ...]:
@@ -153,14 +158,16 @@ class OCP:
     def pack(self, trajectory: Trajectory) -> np.ndarray:
         return self.layout.pack(trajectory)
 
-    def term_values(self, w: np.ndarray) -> dict[str, float]:
-        """Each term's integral (unweighted) at a decision vector."""
-        return dict(zip(self.term_names, np.asarray(self.terms_fn(w), float).ravel().tolist()))
+    def term_values(self, w: np.ndarray, constants: Mapping[str, Any] | None = None) -> dict[str, float]:
+        """Each term's integral (unweighted) at a decision vector (and the constants, defaults where left out)."""
+        p = np.r_[np.zeros(len(self.weight_names)), self.constant_values(constants)]
+        return dict(zip(self.term_names, np.asarray(self._terms_fn(w, p), float).ravel().tolist()))
 
-    def parameters(self, weights: Mapping[str, float]) -> np.ndarray:
-        """The NLP's parameter vector from named weights. A weight the problem has no term for must be 0 (a
-        design table's p_Mu for the arm-only model); a missing one is an error, unless its term declares a default
-        (Problem.weight_defaults: a rate term's weight from the settings, or following another weight)."""
+    def parameters(self, weights: Mapping[str, float], constants: Mapping[str, Any] | None = None) -> np.ndarray:
+        """The NLP's parameter vector [weights, constants] from named weights and constants. A weight the problem
+        has no term for must be 0 (a design table's p_Mu for the arm-only model); a missing one is an error, unless
+        its term declares a default (Problem.weight_defaults: a rate term's weight from the settings, or following
+        another weight). A constant left out takes its declared default."""
         weights = {**self.problem.weight_defaults(weights), **weights}
         missing = [k for k in self.weight_names if k not in weights]
         if missing:
@@ -170,16 +177,35 @@ class OCP:
         if stray:
             raise ValueError(f"problem {self.problem.name} has no term weighted by {sorted(stray)}: they must be 0 "
                              f"or left out (its weights: {list(self.weight_names)})")
-        return np.array([float(weights[k]) for k in self.weight_names])
+        return np.r_[[float(weights[k]) for k in self.weight_names], self.constant_values(constants)]
+
+    def constant_values(self, constants: Mapping[str, Any] | None = None) -> np.ndarray:
+        """The constants' part of the parameter vector: each given value, or its default."""
+        constants = dict(constants or {})
+        declared = {c.name: c for c in self.problem.constants}
+        stray = sorted(set(constants) - set(declared))
+        if stray:
+            raise ValueError(f"problem {self.problem.name} has no constant(s) {stray} (its constants: "
+                             f"{sorted(declared)})")
+        values = []
+        for name, c in declared.items():
+            value = np.atleast_1d(np.asarray(constants.get(name, c.default), float)).ravel()
+            if value.size != c.size or not np.all(np.isfinite(value)):
+                raise ValueError(f"problem {self.problem.name}: constant {name} needs {c.size} finite values, got "
+                                 f"{constants[name]!r}")
+            values.append(value)
+        return np.concatenate(values) if values else np.zeros(0)
 
     # --- solving ----------------------------------------------------------------------------------------
-    def solve(self, weights: Mapping[str, float], warm_start: dict | None = None) -> "Solution":
-        """Solve for the weights from the declared initial guess or from `warm_start`: a Solution's
-        `primal_dual` (x, lam_x, lam_g: a primal-dual start with IPOPT's warm-start options) or just {"x": ...}.
+    def solve(self, weights: Mapping[str, float], warm_start: dict | None = None,
+              constants: Mapping[str, Any] | None = None) -> "Solution":
+        """Solve for the weights (and `constants`, defaults where left out) from the declared initial guess or from
+        `warm_start`: a Solution's `primal_dual` (x, lam_x, lam_g: a primal-dual start with IPOPT's warm-start
+        options) or just {"x": ...}.
 
         Beware warm starts between design points at tol 1e-6: the force sharing is so flat that IPOPT may
         accept the neighbour's forces as optimal (benchmarks/ocp_levers.py --sections warm measures it)."""
-        p = self.parameters(weights)
+        p = self.parameters(weights, constants)
         args = dict(x0=self.initial_guess(), p=p, lbx=self.lbx, ubx=self.ubx, lbg=self.collocation.lbg,
                     ubg=self.collocation.ubg)
         solver = self.solver
@@ -192,8 +218,17 @@ class OCP:
         sol = solver(**args)
         wall = time.perf_counter() - t0
         x = np.asarray(sol["x"]).ravel()
-        return Solution(self, x, dict(zip(self.weight_names, p.tolist())), solver.stats(), wall,
-                        {"x": x, "lam_x": np.asarray(sol["lam_x"]).ravel(), "lam_g": np.asarray(sol["lam_g"]).ravel()})
+        n = len(self.weight_names)
+        return Solution(self, x, dict(zip(self.weight_names, p[:n].tolist())), solver.stats(), wall,
+                        {"x": x, "lam_x": np.asarray(sol["lam_x"]).ravel(), "lam_g": np.asarray(sol["lam_g"]).ravel()},
+                        self.constants_by_name(p[n:]))
+
+    def constants_by_name(self, values: np.ndarray) -> dict[str, list[float]]:
+        """The constants' part of a parameter vector, by name."""
+        out, start = {}, 0
+        for c in self.problem.constants:
+            out[c.name], start = values[start:start + c.size].tolist(), start + c.size
+        return out
 
     def _warm(self) -> ca.Function:
         """The same NLP with IPOPT's warm-start options (cheap to create: no derivatives are generated, except
@@ -212,6 +247,7 @@ class Solution:
     solver_stats: dict
     wall_s: float
     primal_dual: dict
+    constants: dict = field(default_factory=dict)  # the constants' values of the solve, by name
 
     @property
     def success(self) -> bool:
@@ -233,4 +269,4 @@ class Solution:
     @cached_property
     def terms(self) -> dict[str, float]:
         """Each objective term's integral (unweighted)."""
-        return self.ocp.term_values(self.w)
+        return self.ocp.term_values(self.w, self.constants)

@@ -14,7 +14,9 @@ A `Problem` is a list of parts, each declaring some of:
   (joint torques, the muscles' Dᵀ F, motor torques through a Jacobian); the engine imposes
   Σ required − Σ applied = 0 at every collocation point;
 - path constraints with their bounds, at every collocation point;
-- responses: functions of a solution that go into stats.json and the responses tables.
+- responses: functions of a solution that go into stats.json and the responses tables;
+- constants: named values the NLP takes as parameters beside the weights, fixed during a solve and changed between
+  solves without a rebuild (a bushing's stiffness, stepped down by continuation).
 A new actuator is one more part: a control block, a term and an applied contribution, without editing the
 transcription.
 """
@@ -165,6 +167,25 @@ class PathConstraint:
 
 
 @dataclass(frozen=True)
+class Constant:
+    """A value every collocation point sees that is not a decision variable: an NLP parameter, so solves may change
+    it without rebuilding or recompiling the problem (OCP.solve's `constants`); `default` when a solve names none."""
+
+    name: str
+    default: np.ndarray
+
+    def __post_init__(self):
+        value = np.atleast_1d(np.asarray(self.default, float)).ravel().copy()
+        if value.size == 0 or not np.all(np.isfinite(value)):
+            raise ValueError(f"constant {self.name}: its default must be finite values, got {self.default!r}")
+        object.__setattr__(self, "default", value)
+
+    @property
+    def size(self) -> int:
+        return self.default.size
+
+
+@dataclass(frozen=True)
 class Part:
     """What one component (a model, an actuator, a device) adds to a problem."""
 
@@ -178,6 +199,7 @@ class Part:
     dynamics: tuple[Dynamics, ...] = ()
     constraints: tuple[PathConstraint, ...] = ()
     responses: tuple[Callable[[Any], dict], ...] = ()
+    constants: tuple[Constant, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -209,6 +231,7 @@ class Problem:
             if np.any(np.broadcast_to(np.asarray(t.scale, float), (controls[t.block].size,)) <= 0):
                 raise ValueError(f"rate term {t.name}: scales must be positive")
         _unique([p.name for p in self.parts], "part")
+        _unique([c.name for c in self.constants], "constant")
         for s in self.states:
             if s.derivative not in names:
                 raise ValueError(f"state {s.name}: its derivative block {s.derivative!r} is not declared")
@@ -269,6 +292,11 @@ class Problem:
         return self._all("responses")
 
     @property
+    def constants(self) -> tuple[Constant, ...]:
+        """The constants, in the order they follow the weights in the NLP's parameter vector."""
+        return self._all("constants")
+
+    @property
     def weights(self) -> tuple[str, ...]:
         """The weight parameters, in the order of the NLP's parameter vector."""
         return tuple(t.weight for t in self.objective_terms)
@@ -289,10 +317,13 @@ class Point:
     channel, and its quadrature weight. Channels are created when a part first asks for them, so the point
     functions take only the data they use."""
 
-    def __init__(self, variables: Mapping[str, ca.SX], channel_sizes: Mapping[str, int], weight: ca.SX):
+    def __init__(self, variables: Mapping[str, ca.SX], channel_sizes: Mapping[str, int], weight: ca.SX,
+                 constant_sizes: Mapping[str, int] | None = None):
         self._variables = variables
         self._sizes = channel_sizes
         self._channels: dict[str, ca.SX] = {}
+        self._constant_sizes = dict(constant_sizes or {})
+        self._constants: dict[str, ca.SX] = {}
         self.weight = weight
 
     def __getitem__(self, block: str) -> ca.SX:
@@ -312,6 +343,19 @@ class Point:
     def channels(self) -> dict[str, ca.SX]:
         """The channels asked for so far, in the order they were first asked for."""
         return dict(self._channels)
+
+    def constant(self, name: str) -> ca.SX:
+        """The problem's constant `name` (a Part's `constants`), the same at every point."""
+        if name not in self._constant_sizes:
+            raise KeyError(f"no constant {name!r}; constants: {sorted(self._constant_sizes)}")
+        if name not in self._constants:
+            self._constants[name] = ca.SX.sym(f"constant_{name}", self._constant_sizes[name])
+        return self._constants[name]
+
+    @property
+    def constants(self) -> dict[str, ca.SX]:
+        """The constants asked for so far, in the order they were first asked for."""
+        return dict(self._constants)
 
 
 def _unique(names: list[str], what: str) -> None:

@@ -39,7 +39,8 @@ def stats(ocp: OCP, sol: Solution, task: str, extra: dict | None = None) -> dict
         "task": task, **ocp.problem.info, "problem": ocp.problem.name,
         "status": sol.status, "success": sol.success, "iter": sol.iterations,
         "wall_s": sol.wall_s, "ipopt_wall_s": float(s.get("t_wall_total", np.nan)), "build_s": ocp.build_s,
-        "weights": dict(sol.weights), "n_intervals": tr.n_intervals, "degree": tr.degree, "controls": tr.controls,
+        "weights": dict(sol.weights), **({"constants": sol.constants} if sol.constants else {}),
+        "n_intervals": tr.n_intervals, "degree": tr.degree, "controls": tr.controls,
         "n_variables": ocp.nlp_size[0], "n_constraints": ocp.nlp_size[1],
         **responses(ocp, sol), **(extra or {}),
     }

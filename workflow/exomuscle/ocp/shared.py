@@ -31,9 +31,9 @@ class SharedParameters:
                 raise ValueError(f"problem {o.problem.name}: its parameter blocks differ from {first.problem.name}'s")
             if o.derivative_fns is None:
                 raise ValueError(f"problem {o.problem.name}: shared parameters need the structured derivatives")
-            if o.weight_names != first.weight_names:
-                raise ValueError(f"problem {o.problem.name}: its weights {o.weight_names} differ from "
-                                 f"{first.weight_names}")
+            if o.weight_names != first.weight_names or o.constant_names != first.constant_names:
+                raise ValueError(f"problem {o.problem.name}: its weights and constants {o.weight_names} "
+                                 f"{o.constant_names} differ from {first.weight_names} {first.constant_names}")
         self.ocps = list(ocps)
         nz = first.layout.nz
         own = [o.layout.n_w - nz for o in ocps]
@@ -46,7 +46,7 @@ class SharedParameters:
             self.selections.append(ca.DM(ca.Sparsity.triplet(o.layout.n_w, self.n_w, list(range(cols.size)),
                                                              cols.tolist()), 1.0))
         W = ca.MX.sym("W", self.n_w)
-        p = ca.MX.sym("p", len(first.weight_names))
+        p = ca.MX.sym("p", first.nlp["p"].numel())
         lam_f = ca.MX.sym("lam_f")
         n_g = [o.nlp_size[1] for o in ocps]
         g_off = np.concatenate([[0], np.cumsum(n_g)]).astype(int)

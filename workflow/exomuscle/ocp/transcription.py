@@ -33,7 +33,7 @@ from exomuscle.ocp.parts import APPLIED, REQUIRED, Point, Problem
 
 
 class PointFunctions:
-    """The point function of a problem, (x, a, u, z, data channels..., w) -> (rows, terms), and the Newton
+    """The point function of a problem, (x, a, u, z, data channels..., constants..., w) -> (rows, terms), and the Newton
     models of the terms that declare one, as (same inputs) -> their (ny, ny) Hessian in y = [x, a, u, z]."""
 
     def __init__(self, problem: Problem, layout: Layout, channel_sizes: dict[str, int]):
@@ -49,7 +49,7 @@ class PointFunctions:
                 value = symbol[rows]
                 variables[b.name] = value * ca.DM(b.scale) if b.scaled else value
                 self.y_rows[b.name] = np.arange(start + rows.start, start + rows.stop)
-        point = Point(variables, channel_sizes, w)
+        point = Point(variables, channel_sizes, w, {c.name: c.size for c in problem.constants})
         required = [d.force(point) for d in problem.dynamics if d.kind == REQUIRED]
         applied = [d.force(point) for d in problem.dynamics if d.kind == APPLIED]
         residual = reduce(add, required) - reduce(add, applied) if applied else reduce(add, required)
@@ -66,10 +66,10 @@ class PointFunctions:
         # Jacobian and Hessian by 20 % and 16 %, which is compile and evaluation time saved (source not recorded;
         # Function.n_instructions() of the point functions with and without cse gives them).
         rows, terms = ca.cse(rows), ca.cse(terms)
-        channels = point.channels
-        self.channel_names = list(channels)
-        self.inputs = [x, a, u, z, *channels.values(), w]
-        names = ["x", "a", "u", "z", *self.channel_names, "w"]
+        channels, constants = point.channels, point.constants
+        self.channel_names, self.constant_names = list(channels), list(constants)
+        self.inputs = [x, a, u, z, *channels.values(), *constants.values(), w]
+        names = ["x", "a", "u", "z", *self.channel_names, *[f"constant_{c}" for c in self.constant_names], "w"]
         self.point = ca.Function("point", self.inputs, [rows, terms], names, ["rows", "terms"])
         self.newton_models = {i: ca.Function(f"newton_model_{i}", self.inputs, [H], names, ["hessian"])
                               for i, H in models.items()}
@@ -110,21 +110,31 @@ class Collocation:
                                    n_rows)
         self.w, self.p = w, p
         self.channels = [ca.DM(channels[name].T) for name in fns.channel_names]
+        self.constant_rows = self._constant_rows(problem, len(problem.objective_terms))
         self.quadrature = ca.DM(grid.quadrature[None, :])
         mapped = fns.point.map(self.P, "serial")
         rows, terms = mapped(*self.args(w))
         # the rate terms: |D w|² with a constant D of the control differences (NLP units in, physical out)
         self.rate_matrices = [self._rate_matrix(t) for t in problem.rate_terms]
         self.terms = ca.vertcat(ca.sum2(terms), *[ca.sumsqr(ca.mtimes(D, w)) for D in self.rate_matrices])
-        self.f = ca.dot(p, self.terms)
+        self.f = ca.dot(p[:self.terms.numel()], self.terms)  # p = [weights, constants]
         self.g = self.constraints(w, rows)
         self.lbg, self.ubg = self._row_bounds()
 
     def args(self, w: ca.MX) -> list:
         """Inputs of the mapped point functions: one column per collocation point."""
         m = self.layout.symbols(w)
+        constants = [ca.repmat(self.p[self.constant_rows[name]], 1, self.P) for name in self.fns.constant_names]
         return [m["XC"], m["A"], m["U"][:, self.grid.control_of_point.tolist()], ca.repmat(m["Z"], 1, self.P),
-                *self.channels, self.quadrature]
+                *self.channels, *constants, self.quadrature]
+
+    @staticmethod
+    def _constant_rows(problem, n_weights: int) -> dict[str, slice]:
+        """Each constant's rows in the NLP's parameter vector p = [weights, constants]."""
+        rows, start = {}, n_weights
+        for c in problem.constants:
+            rows[c.name], start = slice(start, start + c.size), start + c.size
+        return rows
 
     def constraints(self, w, point_rows):
         return ca.mtimes(self.lin, w) + ca.mtimes(self.place, ca.vec(point_rows))
