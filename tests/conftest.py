@@ -84,3 +84,11 @@ def task_files(model, efe_data, tmp_path_factory):
     model.to_json(d / "model.json")
     return {k: str(d / f"{k if k != 'thorax' else 'thorax_pose'}.csv") for k in ("kinematics", "torques", "thorax")} \
         | {"model": str(d / "model.json")}
+
+
+def pytest_collection_modifyitems(config, items):
+    """The local SLURM cluster's tests run last. Its start installs SLURM's client tools, and once its controller is
+    stopped every Snakemake start waits 9 s on `scontrol show config`: the SLURM executor plugin asks it for
+    MinJobAge when Snakemake imports its plugins, whatever the executor. The sort is stable, so every other test keeps
+    its place."""
+    items.sort(key=lambda item: item.nodeid.startswith("tests/workflow/test_workflow_slurm.py"))

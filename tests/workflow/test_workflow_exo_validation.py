@@ -4,6 +4,7 @@ figure, and its partial reruns (the motor weight reruns the validation solve and
 functional-task solve nor Table 5.2's inverse dynamics). Then the misalignment sweep on it (snakemake
 exo_misalignment): the elbow axis 20 mm and 10° off, its table, figure and reruns (a new offset solves that offset
 alone)."""
+import json
 from pathlib import Path
 
 import numpy as np
@@ -90,8 +91,13 @@ def test_a_new_offset_solves_that_offset_alone(run):
 
 def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
     """exo.misalignment.braces [rigid, bushing]: three bushing solves (the aligned one included), no rigid one again;
-    their rows carry their deflections and start their own lines. Last in the module: it changes the sweep's table."""
-    both = {"exo": {"misalignment": {"braces": ["rigid", "bushing"]}}}
+    their rows carry their deflections and start their own lines. Last in the module: it changes the sweep's table.
+    The bushings are 100 times the measured stiffness, with one continuation step (×10 of that): at the measured
+    stiffness each solve takes hundreds of iterations (config/README.md, exo.bushing), which is not what this
+    test is about."""
+    stiff = {"translational_stiffness_n_per_m": [370000.0, 225000.0, 315000.0],
+             "rotational_stiffness_nm_per_rad": [1060.0, 200.0, 1200.0], "continuation": [10.0]}
+    both = {"exo": {"misalignment": {"braces": ["rigid", "bushing"]}, "bushing": stiff}}
     assert planned(run, "exo_misalignment", both) == {"exo_misalignment_bushing_solve": 3,
                                                       "exo_misalignment_table": 1, "exo_misalignment_figure": 1,
                                                       "exo_misalignment": 1}
@@ -103,9 +109,14 @@ def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
     assert list(bushing["offset"]) == list(rigid["offset"])
     for brace in ("upper_arm_brace", "forearm_brace"):
         assert (bushing[f"{brace}_deflection_rms_mm"] > 0).all() and rigid[f"{brace}_deflection_rms_mm"].isna().all()
-    stats = (out / "misalignment" / "bushing" / "aligned" / "aligned" / "es" / "cr" / "stats.json").read_text()
-    assert '"braces": "bushing"' in stats
-    braces = pd.read_csv(out / "misalignment" / "bushing" / "aligned" / "aligned" / "es" / "cr" / "braces.csv")
+    aligned_solve = out / "misalignment" / "bushing" / "aligned" / "aligned" / "es" / "cr"
+    stats = json.loads((aligned_solve / "stats.json").read_text())
+    assert stats["braces"] == "bushing" and stats["started_from"]["from"] == "rigid braces"
+    # the continuation: ×10, then exo.bushing's stiffness, the solve's constant
+    assert [s["stiffness_factor"] for s in stats["started_from"]["continuation"]] == [10.0, 1.0]
+    assert stats["constants"]["bushing_stiffness"] == pytest.approx(
+        2 * (stiff["translational_stiffness_n_per_m"] + stiff["rotational_stiffness_nm_per_rad"]))
+    braces = pd.read_csv(aligned_solve / "braces.csv")
     assert {"deflection_mm", "rotation_deg"} <= set(braces.columns)
     vs = pd.read_csv(out / "misalignment_vs_thesis.csv")
     assert sorted(set(vs["braces"])) == ["bushing", "rigid"]

@@ -49,7 +49,8 @@ from exomuscle.exo.symbolic import SymbolicDevice, vee_skew
 from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Constant, Dynamics, Part, PathConstraint
 
 RIGID, BUSHING = "rigid", "bushing"
-STIFFNESS = "bushing_stiffness"  # the part's constant: K (6 per brace), an NLP parameter, so continuation rebuilds nothing
+# the part's constant: K (6 per brace), an NLP parameter, so the continuation's steps rebuild nothing
+STIFFNESS = "bushing_stiffness"
 COUPLING_TOLERANCE = 1e-9  # |h_int(T z)|∞ at the random check configurations (m)
 
 
