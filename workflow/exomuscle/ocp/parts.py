@@ -320,10 +320,8 @@ class Point:
     def __init__(self, variables: Mapping[str, ca.SX], channel_sizes: Mapping[str, int], weight: ca.SX,
                  constant_sizes: Mapping[str, int] | None = None):
         self._variables = variables
-        self._sizes = channel_sizes
-        self._channels: dict[str, ca.SX] = {}
-        self._constant_sizes = dict(constant_sizes or {})
-        self._constants: dict[str, ca.SX] = {}
+        self._channels = _OnDemand("task data channel", "data", channel_sizes)
+        self._constants = _OnDemand("constant", "constant", constant_sizes or {})
         self.weight = weight
 
     def __getitem__(self, block: str) -> ca.SX:
@@ -333,29 +331,37 @@ class Point:
 
     def data(self, channel: str) -> ca.SX:
         """The task data `channel` (q, qd, qdd, tau, gravity) interpolated at this point."""
-        if channel not in self._sizes:
-            raise KeyError(f"no task data channel {channel!r}; channels: {sorted(self._sizes)}")
-        if channel not in self._channels:
-            self._channels[channel] = ca.SX.sym(f"data_{channel}", self._sizes[channel])
-        return self._channels[channel]
+        return self._channels.symbol(channel)
 
     @property
     def channels(self) -> dict[str, ca.SX]:
         """The channels asked for so far, in the order they were first asked for."""
-        return dict(self._channels)
+        return dict(self._channels.asked)
 
     def constant(self, name: str) -> ca.SX:
         """The problem's constant `name` (a Part's `constants`), the same at every point."""
-        if name not in self._constant_sizes:
-            raise KeyError(f"no constant {name!r}; constants: {sorted(self._constant_sizes)}")
-        if name not in self._constants:
-            self._constants[name] = ca.SX.sym(f"constant_{name}", self._constant_sizes[name])
-        return self._constants[name]
+        return self._constants.symbol(name)
 
     @property
     def constants(self) -> dict[str, ca.SX]:
         """The constants asked for so far, in the order they were first asked for."""
-        return dict(self._constants)
+        return dict(self._constants.asked)
+
+
+class _OnDemand:
+    """Symbols of declared sizes, created when first asked for (so a point function takes only the inputs its parts
+    use); an undeclared name is a KeyError listing the declared ones."""
+
+    def __init__(self, what: str, prefix: str, sizes: Mapping[str, int]):
+        self.what, self.prefix, self.sizes = what, prefix, dict(sizes)
+        self.asked: dict[str, ca.SX] = {}
+
+    def symbol(self, name: str) -> ca.SX:
+        if name not in self.sizes:
+            raise KeyError(f"no {self.what} {name!r}; {self.what}s: {sorted(self.sizes)}")
+        if name not in self.asked:
+            self.asked[name] = ca.SX.sym(f"{self.prefix}_{name}", self.sizes[name])
+        return self.asked[name]
 
 
 def _unique(names: list[str], what: str) -> None:
