@@ -2,9 +2,9 @@
 
 The weights of the objective terms are NLP parameters (and after them the parts' constants, such as a bushing's
 stiffness), so one build serves every design point, a warm start from a previous solution, or a process-pool worker
-that solves point after point (each worker builds its own: CasADi objects are never pickled between processes). IPOPT's options are, from the bottom up: ours
-(`DEFAULT_IPOPT`), the composition's (`Problem.ipopt`), the warm-start ones, and the user's
-(`Transcription.ipopt`, the config's `ocp.ipopt`).
+that solves point after point (each worker builds its own: CasADi objects are never pickled between processes).
+IPOPT's options are, from the bottom up: ours (`DEFAULT_IPOPT`), the composition's (`Problem.ipopt`), the
+warm-start ones, and the user's (`Transcription.ipopt`, the config's `ocp.ipopt`).
 """
 from __future__ import annotations
 
@@ -218,17 +218,11 @@ class OCP:
         sol = solver(**args)
         wall = time.perf_counter() - t0
         x = np.asarray(sol["x"]).ravel()
-        n = len(self.weight_names)
-        return Solution(self, x, dict(zip(self.weight_names, p[:n].tolist())), solver.stats(), wall,
+        weights = dict(zip(self.weight_names, p[:len(self.weight_names)].tolist()))
+        constants = {name: p[rows].tolist() for name, rows in self.collocation.constant_rows.items()}
+        return Solution(self, x, weights, solver.stats(), wall,
                         {"x": x, "lam_x": np.asarray(sol["lam_x"]).ravel(), "lam_g": np.asarray(sol["lam_g"]).ravel()},
-                        self.constants_by_name(p[n:]))
-
-    def constants_by_name(self, values: np.ndarray) -> dict[str, list[float]]:
-        """The constants' part of a parameter vector, by name."""
-        out, start = {}, 0
-        for c in self.problem.constants:
-            out[c.name], start = values[start:start + c.size].tolist(), start + c.size
-        return out
+                        constants)
 
     def _warm(self) -> ca.Function:
         """The same NLP with IPOPT's warm-start options (cheap to create: no derivatives are generated, except
