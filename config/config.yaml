@@ -217,8 +217,10 @@ exo:
     ipopt: {tol: 1.0e-8, max_iter: 3000}
   figure:
     frames_per_task: 3
+  users: {}
   validation:
     enabled: false
+    tasks: []
     costs: [cr, fo, wen]
     motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,
              elbow_flexion: XH540-W270, pro_sup: XM430-W350}

@@ -116,6 +116,16 @@ emg:
 # The exoskeleton is customised on one subject: ES and ZC are SLT_RD's recordings, AR is ADL007's, so the device is
 # fitted over ES and ZC (exo.tasks; mixing subjects stops with an error naming both models). The wu_bioptim files'
 # SCAP_AA sits at the trigonum spinae (resources/markersets/wu_bioptim.yaml says why): the shoulder distances use it.
+# AR is validated with the device refitted to ADL007 (results/exo/public/users/ADL007/). The adl_freitas set has no
+# C7 and no scapular landmark, so its C7 and TS are study_29's priors in the unscaled thorax and scapula frames,
+# scaled with ADL007's bones: the thorax frame is placed by STRN at study_29's MAN prior (adl_freitas.yaml), so C7
+# sits 130 mm behind and 55 mm above the sternal notch, as on the generic model.
 exo:
   tasks: [es, zc]
   customisation: {landmarks: {c7: C7, ts: SCAP_AA}}
+  users:
+    ADL007:
+      landmarks:
+        c7: {segment: thorax, position: [-0.120, 0.050, 0.000]}
+        ts: {segment: scapula, position: [-0.070, -0.010, -0.090]}
+  validation: {tasks: [es, zc, ar]}

@@ -1140,12 +1140,18 @@ properties:
             maxItems: 2
             default: [0.09, 0.16]
           landmarks:
-            description: The subject model's markers standing for C7 and the scapula's trigonum spinae (TS) in the distances.
+            description: "C7 and the scapula's trigonum spinae (TS) in the distances: each a marker of the subject's model by name, or, for a marker set without it, a point {segment, position} in the segment's unscaled bone frame (m, as the marker sets' priors), scaled with the segment."
             type: object
             additionalProperties: false
             properties:
-              c7: {description: Marker on the thorax at C7., type: string, default: C7}
-              ts: {description: Marker on the scapula at its trigonum spinae., type: string, default: SCAP_TS}
+              c7:
+                description: C7 on the thorax, a marker's name or a point.
+                oneOf: [{type: string}, {$ref: "#/$defs/segment_point"}]
+                default: C7
+              ts:
+                description: The trigonum spinae on the scapula, a marker's name or a point.
+                oneOf: [{type: string}, {$ref: "#/$defs/segment_point"}]
+                default: SCAP_TS
             default: {c7: C7, ts: SCAP_TS}
           volumes:
             description: The collision model (exo.proximity.BodyVolumes); ratios are of the subject's shoulder half-width (torso) and humerus or forearm length.
@@ -1193,6 +1199,23 @@ properties:
             minimum: 1
             maximum: 8
             default: 3
+      users:
+        description: "Subjects of exo.validation.tasks other than the one the device is customised on (exo.tasks'), by their id in recordings.files.subjects: what their refit takes in place of exo.customisation's values."
+        type: object
+        default: {}
+        additionalProperties:
+          description: One subject's refit.
+          type: object
+          additionalProperties: false
+          properties:
+            landmarks:
+              description: C7 and TS for this subject, as exo.customisation.landmarks (both required).
+              type: object
+              additionalProperties: false
+              required: [c7, ts]
+              properties:
+                c7: {description: C7 on the thorax, a marker's name or a point., oneOf: [{type: string}, {$ref: "#/$defs/segment_point"}]}
+                ts: {description: The trigonum spinae on the scapula, a marker's name or a point., oneOf: [{type: string}, {$ref: "#/$defs/segment_point"}]}
       validation:
         description: "The validation of chapter 5.2-5.3 (exomuscle.exo.validation): the arm-and-muscles OCP of each of `tasks` with the customised device attached (motor torques as controls within their stall torques and torque-speed lines), at the functional-task stage's weights (forces.weights), one job per (task, cost) in results/exo/<study>/validation/<task>/<cost>/; Tables 5.2-5.3 in results/exo/<study>/validation.csv and one figure per task (like Figures 5.5-5.7). Target `snakemake exo_validation`."
         type: object
@@ -1203,6 +1226,12 @@ properties:
             description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default - its nine solves with the device take minutes each (ES with Crowninshield - 108 s to build, compile included, and 50 s to solve; benchmarks/exo_validation.py); run `snakemake exo_validation` or set it true.
             type: boolean
             default: false
+          tasks:
+            description: "The tasks validated ([] - exo.tasks). A task recorded on another subject than exo.tasks' is validated with the device refitted to its subject: the customisation over that subject's tasks of this list, in results/exo/<study>/users/<subject>/ (exo.users gives what differs for it)."
+            type: array
+            items: {$ref: "#/$defs/task"}
+            uniqueItems: true
+            default: []
           costs:
             description: The muscle costs solved with the device (the study's Cr, Fo, Wen); each needs amm-<cost> in forces.variants (its no-device reference).
             type: array
@@ -1427,6 +1456,14 @@ properties:
 
 # --- shared shapes ---------------------------------------------------------------------------------------
 $defs:
+  segment_point:
+    description: A point fixed to a segment of the model, in its unscaled bone frame (m; x anterior, y superior, z lateral), as the marker sets give their priors.
+    type: object
+    additionalProperties: false
+    required: [segment, position]
+    properties:
+      segment: {description: The body it is fixed to., type: string, enum: [thorax, clavicle, scapula, humerus, ulna, radius, hand]}
+      position: {description: Its position in the body's unscaled frame (m)., type: array, items: {type: number}, minItems: 3, maxItems: 3}
   desirability:
     description: Desirability of one response to minimise.
     type: object

@@ -128,3 +128,23 @@ def test_continuity_bounds_the_yaw_joints_step_between_a_tasks_frames(model, sym
     assert steps["apart"] == pytest.approx(steps["free"], abs=1e-6)
     with pytest.raises(KeyError, match="no device joints"):
         Customisation(model, sym, CustomisationSettings(continuity_joints=("knee",)))
+
+
+def test_a_landmark_given_as_a_bone_point_is_the_marker_it_stands_for(model, sym, markerset, rng):
+    """For a marker set without C7 or TS (adl_freitas), a landmark is a point in its segment's unscaled bone frame,
+    scaled with the segment: given the study_29 priors, it is exactly where calibration put those markers."""
+    def distances(landmarks):
+        custom = Customisation(model, sym, CustomisationSettings(landmarks=landmarks))
+        return ca.Function("d", [sym.q, custom.sdev.q_v, custom.l], [custom.proximity.distances(smooth=False)])
+
+    points = {key: {"segment": markerset["markers"][name]["segment"], "position": markerset["markers"][name]["position"]}
+              for key, name in (("c7", "C7"), ("ts", "SCAP_TS"))}
+    assert model.scales["thorax"] != 1.0 or model.scales["scapula"] != 1.0  # the scaling is exercised
+    by_marker, by_point = distances({"c7": "C7", "ts": "SCAP_TS"}), distances(points)
+    l0 = np.array(list(dimension_values(initial_dimensions(model)).values()))
+    q_u, q_v = model.neutral + 0.1 * rng.standard_normal(12), 0.1 * rng.standard_normal(14)
+    assert np.abs(np.asarray(by_marker(q_u, q_v, l0)) - np.asarray(by_point(q_u, q_v, l0))).max() < 1e-14
+    with pytest.raises(KeyError, match="landmark c7: 'C7X' is not a marker"):
+        distances({"c7": "C7X", "ts": "SCAP_TS"})
+    with pytest.raises(KeyError, match="landmark ts: segment 'spine' is not a body"):
+        distances({"c7": "C7", "ts": {"segment": "spine", "position": [0, 0, 0]}})

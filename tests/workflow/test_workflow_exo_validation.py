@@ -5,13 +5,15 @@ functional-task solve nor Table 5.2's inverse dynamics). Then the misalignment s
 exo_misalignment): the elbow axis 20 mm and 10° off, its table, figure and reruns (a new offset solves that offset
 alone)."""
 import json
+import os
+import re
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 from exomuscle.muscles.definition import MUSCLES
-from workflow_copy import planned, run_tiny, snakemake
+from workflow_copy import REPO, copy_workflow, planned, run_tiny, snakemake
 
 pytestmark = pytest.mark.slow
 TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
@@ -38,6 +40,7 @@ def test_the_artifacts(run):
     assert len(table) == 1
     row = table.iloc[0]
     assert row["task"] == "es" and row["cost"] == "cr" and row["success"]
+    assert row["device"] == "results/exo/tinyexoval/device.json"  # the customised device: es is exo.tasks' subject's
     assert row["thesis_c_pct"] == 7.0 and row["thesis_variation_pct"] == 22.9
     # the device's weight raises the user's elbow torque (Table 5.2), the motors relieve the muscles (Table 5.3)
     assert row["rms_qh_elbow_with_nm"] > row["rms_qh_elbow_without_nm"] > 0
@@ -122,3 +125,36 @@ def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
     assert sorted(set(vs["braces"])) == ["bushing", "rigid"]
     aligned = vs.drop_duplicates("braces").set_index("braces")["c_aligned_pct"]
     assert aligned["bushing"] == pytest.approx(bushing.iloc[0]["c_pct"])
+
+
+SHARED = Path(os.environ.get("EXOMUSCLE_DATA_ROOT", REPO.parent / "shared"))
+
+
+@pytest.mark.shared
+@pytest.mark.skipif(not (SHARED / "motion").is_dir(), reason=f"the shared recordings are not at {SHARED}")
+def test_a_task_of_another_subject_is_validated_with_the_device_refitted_to_that_subject(tmp_path):
+    """The real-data study: ES and ZC are SLT_RD's (the device is customised on them), AR is ADL007's. A dry run of
+    its validation plans one refit, to ADL007 over AR, and AR's solves and inverse dynamics read that device; ES's
+    and ZC's read the customised one."""
+    copy_workflow(tmp_path)
+    (tmp_path / "root.yaml").write_text(f"data_root: {SHARED}\n")
+    out = snakemake(tmp_path, "exo_validation", "-n", "--configfile", "config/public_data.yaml", "root.yaml")
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?(?:rule|checkpoint) \w+:)", out):
+        rule = re.match(r"(?:local)?(?:rule|checkpoint) (\w+):", block)
+        if rule:
+            fields = dict(re.findall(r"^\s+(input|output|wildcards): (.*)$", block, re.M))
+            jobs.append({"rule": rule.group(1), **{k: v.split(", ") for k, v in fields.items()}})
+    refits = [j for j in jobs if j["rule"] == "exo_customise_user"]
+    assert len(refits) == 1
+    assert "results/exo/public/users/ADL007/device.json" in refits[0]["output"]
+    assert "results/kinematics/public/calibration/ADL007/model.json" in refits[0]["input"]
+    assert not any("/es/" in p or "/zc/" in p for p in refits[0]["input"])  # over ADL007's task alone
+    users = {"results/exo/public/device.json": set(), "results/exo/public/users/ADL007/device.json": set()}
+    for job in jobs:
+        if job["rule"] in ("exo_validation_solve", "exo_validation_id"):
+            task = dict(w.split("=") for w in job["wildcards"])["task"]
+            (device,) = [p for p in job["input"] if p.endswith("device.json")]
+            users[device].add(task)
+    assert users == {"results/exo/public/device.json": {"es", "zc"},
+                     "results/exo/public/users/ADL007/device.json": {"ar"}}

@@ -215,13 +215,56 @@ def sizing_params(trial):
     return {**settings, "trials": sizing_chain(trial)}
 
 
-def exo_task_inputs(wildcards=None):
-    """Every exo task's identified motion and model, named <task>_<kind>; refuses tasks the study lacks (checked
-    only when an exo job is planned)."""
-    missing = [t for t in EXO["tasks"] if t not in TASKS]
+def exo_task_inputs(wildcards=None, tasks=None, key="exo.tasks"):
+    """Every exo task's (or `tasks`') identified motion and model, named <task>_<kind>; refuses tasks the study lacks
+    (checked only when an exo job is planned), naming `key`."""
+    tasks = EXO["tasks"] if tasks is None else tasks
+    missing = [t for t in tasks if t not in TASKS]
     if missing:
-        raise ValueError(f"exo.tasks: {', '.join(missing)} not in the study's tasks ({', '.join(TASKS)})")
-    return {f"{t}_{k}": v for t in EXO["tasks"] for k, v in ocp_task_inputs(t).items()}
+        raise ValueError(f"{key}: {', '.join(missing)} not in the study's tasks ({', '.join(TASKS)})")
+    return {f"{t}_{k}": v for t in tasks for k, v in ocp_task_inputs(t).items()}
+
+
+# --- the device refitted to another user: the subjects of exo.validation.tasks other than exo.tasks' ------------
+EXO_USERS_DIR = f"{EXO_DIR}/users"
+EXO_CUSTOMISE_KEYS = ("tasks", "flexion_drive", "alignment", "initial_dimensions_m", "customisation")
+
+
+def exo_subject():
+    """The subject exo.tasks were recorded on, to whom the device is customised (one subject: exo_customise
+    refuses a mix)."""
+    return task_subject(EXO["tasks"][0])
+
+
+def exo_validation_tasks():
+    """exo.validation.tasks, or exo.tasks where it is empty; refuses tasks the study lacks."""
+    tasks = list(EXO["validation"]["tasks"] or EXO["tasks"])
+    exo_task_inputs(tasks=tasks, key="exo.validation.tasks")
+    return tasks
+
+
+def exo_device(task):
+    """The device the user of `task` wears: the customised one on exo.tasks' subject, else the refit to the task's
+    own subject (rule exo_customise_user)."""
+    subject = task_subject(task)
+    return f"{EXO_DIR}/device.json" if subject == exo_subject() else f"{EXO_USERS_DIR}/{subject}/device.json"
+
+
+def exo_user_tasks(subject):
+    """The validation tasks recorded on `subject`, over which the device is refitted to them."""
+    tasks = [t for t in exo_validation_tasks() if task_subject(t) == subject]
+    if not tasks or subject == exo_subject():
+        raise ValueError(f"no refit for subject {subject!r}: it records none of exo.validation.tasks "
+                         f"({', '.join(exo_validation_tasks())}), or the device is customised on it (exo.tasks)")
+    return tasks
+
+
+def exo_user_customise_params(subject):
+    """What the refit reads: exo_customise's settings over the subject's tasks, with exo.users.<subject> in place of
+    exo.customisation's values and the initial dimensions from the subject's own anthropometry."""
+    exo = {k: EXO[k] for k in EXO_CUSTOMISE_KEYS}
+    return dict(exo, tasks=exo_user_tasks(subject), initial_dimensions_m={},
+                customisation={**exo["customisation"], **EXO["users"].get(subject, {})})
 
 
 MOCO = config["moco"]
@@ -507,12 +550,12 @@ def exo_validation_costs():
 def exo_validation_solve_inputs(wildcards):
     """A validation solve's task, customised device and weights (the functional-task stage's source)."""
     exo_validation_costs()
-    return {**ocp_task_inputs(wildcards.task), "device": f"{EXO_DIR}/device.json",
+    return {**ocp_task_inputs(wildcards.task), "device": exo_device(wildcards.task),
             **forces_weights_inputs(SimpleNamespace(variant=vocab.variant_of("amm", wildcards.cost)))}
 
 
 def exo_validation_outputs():
-    return [f"{EXO_DIR}/validation.csv"] + expand(f"{FIG}/exo/validation_{{task}}.png", task=EXO["tasks"])
+    return [f"{EXO_DIR}/validation.csv"] + expand(f"{FIG}/exo/validation_{{task}}.png", task=exo_validation_tasks())
 
 
 def exo_validation_in_all():
@@ -620,7 +663,7 @@ def summary_figures():
         f.append((5, f"{EXO_DIR}/device_on_arm.png", "Figure 5.4", "exo_device_on_arm"))
     if exo_validation_in_all():
         f += [(5, f"{FIG}/exo/validation_{t}.png", VALIDATION_FIGURES.get(t, ""), "exo_validation")
-              for t in EXO["tasks"]]
+              for t in exo_validation_tasks()]
     if exo_misalignment_in_all():
         f.append((5, f"{FIG}/exo/misalignment.png", "", "exo_misalignment"))
     return [{"chapter": c, "path": p, "study_counterpart": s, "caption": f"workflow/report/{r}.rst"}

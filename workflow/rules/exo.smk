@@ -16,7 +16,7 @@ rule exo_customise:
         device=f"{EXO_DIR}/device.json",
         record=f"{EXO_DIR}/customisation.json",
     params:
-        exo={k: EXO[k] for k in ("tasks", "flexion_drive", "alignment", "initial_dimensions_m", "customisation")},
+        exo={k: EXO[k] for k in EXO_CUSTOMISE_KEYS},
         lab_up_axis=config["recordings"]["lab_up_axis"],
         gravity=config["dynamics"]["gravity_m_s2"],
     threads: 1
@@ -31,6 +31,30 @@ rule exo_customise:
         runtime=30,
     script:
         "../scripts/exo_customise.py"
+
+
+# The device refitted to another user (a subject of exo.validation.tasks who did not record exo.tasks): the same
+# customisation over that subject's validation tasks, with exo.users.<subject> in place of exo.customisation's
+# values; the validation of those tasks reads its device.json (exo_device in common.smk).
+use rule exo_customise as exo_customise_user with:
+    input:
+        unpack(lambda w: exo_task_inputs(tasks=exo_user_tasks(w.subject), key="exo.validation.tasks")),
+        resources=EXO_RESOURCES,
+    output:
+        dimensions=f"{EXO_USERS_DIR}/{{subject}}/dimensions.csv",
+        loop_closure=f"{EXO_USERS_DIR}/{{subject}}/loop_closure.csv",
+        distances=f"{EXO_USERS_DIR}/{{subject}}/distances.csv",
+        assembly=f"{EXO_USERS_DIR}/{{subject}}/assembly.csv",
+        device=f"{EXO_USERS_DIR}/{{subject}}/device.json",
+        record=f"{EXO_USERS_DIR}/{{subject}}/customisation.json",
+    params:
+        exo=lambda w: exo_user_customise_params(w.subject),
+        lab_up_axis=config["recordings"]["lab_up_axis"],
+        gravity=config["dynamics"]["gravity_m_s2"],
+    log:
+        f"logs/{STUDY}/exo/users/{{subject}}_customise.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/users/{{subject}}_customise.tsv"
 
 
 rule exo_braces:

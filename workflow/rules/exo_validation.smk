@@ -10,7 +10,7 @@
 rule exo_validation_id:
     input:
         unpack(lambda w: ocp_task_inputs(w.task)),
-        device=f"{EXO_DIR}/device.json",
+        device=lambda w: exo_device(w.task),
     output:
         table=f"{EXO_VAL_DIR}/{{task}}/inverse_dynamics.csv",
     params:
@@ -61,14 +61,16 @@ rule exo_validation_solve:
 rule exo_validation_table:
     localrule: True
     input:
-        solves=lambda w: [f"{EXO_VAL_DIR}/{t}/{c}" for t in EXO["tasks"] for c in exo_validation_costs()],
-        references=lambda w: [f"{TASKS_DIR}/{t}/amm-{c}" for t in EXO["tasks"] for c in exo_validation_costs()],
-        id_tables=[f"{EXO_VAL_DIR}/{t}/inverse_dynamics.csv" for t in EXO["tasks"]],
+        solves=lambda w: [f"{EXO_VAL_DIR}/{t}/{c}" for t in exo_validation_tasks() for c in exo_validation_costs()],
+        references=lambda w: [f"{TASKS_DIR}/{t}/amm-{c}" for t in exo_validation_tasks()
+                              for c in exo_validation_costs()],
+        id_tables=lambda w: [f"{EXO_VAL_DIR}/{t}/inverse_dynamics.csv" for t in exo_validation_tasks()],
     output:
         table=f"{EXO_DIR}/validation.csv",
     params:
-        cases=lambda w: [[t, c] for t in EXO["tasks"] for c in exo_validation_costs()],
-        tasks=EXO["tasks"],
+        cases=lambda w: [[t, c] for t in exo_validation_tasks() for c in exo_validation_costs()],
+        tasks=lambda w: exo_validation_tasks(),
+        devices=lambda w: {t: exo_device(t) for t in exo_validation_tasks()},
     log:
         f"logs/{STUDY}/exo/validation/table.log",
     benchmark:

@@ -6,6 +6,6 @@ from exomuscle.exo.validation_table import validation_table  # noqa: E402
 
 i, p = snakemake.input, snakemake.params
 id_tables = dict(zip(p.tasks, i.id_tables))
-cases = [{"task": t, "cost": c, "solve": s, "reference": r, "id_csv": id_tables[t]}
+cases = [{"task": t, "cost": c, "solve": s, "reference": r, "id_csv": id_tables[t], "device": p.devices[t]}
          for (t, c), s, r in zip(p.cases, i.solves, i.references)]
 validation_table(cases, snakemake.output.table)

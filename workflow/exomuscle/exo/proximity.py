@@ -76,13 +76,13 @@ class Proximity:
     """The distances and collision gaps of one parametric device (architecture.parametric_device) on its user."""
 
     def __init__(self, model: Model, user: SymbolicModel, sdev: SymbolicDevice, geometry: dict,
-                 volumes: BodyVolumes, landmarks: dict[str, str], eps: float = 1e-5):
+                 volumes: BodyVolumes, landmarks: dict[str, str | dict], eps: float = 1e-5):
         """`geometry`: what architecture.parametric_device returns beside the device (anchors, origins)."""
         self.model, self.user, self.sdev, self.volumes, self.eps = model, user, sdev, volumes, eps
         self.points, self.origins = geometry["anchors"], geometry["origins"]
         self.gh_reference = Landmarks.of(model).gh
         self.radii = volumes.radii(model)
-        self.landmarks = {key: self._marker(name) for key, name in landmarks.items()}
+        self.landmarks = {key: self._landmark(key, spec) for key, spec in landmarks.items()}
         R_h, self.gh = user.body_pose("humerus")
         _, self.elbow = user.body_pose("ulna")
         R_r, p_r = user.body_pose("radius")
@@ -90,12 +90,26 @@ class Proximity:
         c7 = np.asarray(ca.DM(self.landmarks["c7"])).ravel()  # on the thorax: a constant
         self.torso_centre_x, self.torso_half_depth = c7[0] / 2.0, abs(c7[0]) / 2.0
 
-    def _marker(self, name: str):
-        if name not in self.model.markers:
-            raise KeyError(f"landmark {name!r} is not a marker of the subject's model (markers: {sorted(self.model.markers)})")
-        mk = self.model.markers[name]
-        R, p = self.user.body_pose(mk.body)
-        return p + R @ ca.DM(np.asarray(mk.position, float))
+    def _landmark(self, key: str, spec: str | dict):
+        """A landmark: a marker of the subject's model by name, or, for a marker set without it, a point
+        {segment, position} given in the segment's unscaled bone frame (as the marker sets' priors are) and scaled
+        with the segment, as calibration scaled the subject's bones."""
+        if isinstance(spec, str):
+            if spec not in self.model.markers:
+                raise KeyError(f"landmark {key}: {spec!r} is not a marker of the subject's model "
+                               f"(markers: {sorted(self.model.markers)}); give a point {{segment, position}} instead")
+            mk = self.model.markers[spec]
+            body, local = mk.body, np.asarray(mk.position, float)
+        else:
+            body = spec.get("segment")
+            if body not in self.model.scales:
+                raise KeyError(f"landmark {key}: segment {body!r} is not a body of the subject's model "
+                               f"(bodies: {sorted(self.model.scales)})")
+            local = np.asarray(spec.get("position"), float) * self.model.scales[body]
+            if local.shape != (3,) or not np.all(np.isfinite(local)):
+                raise ValueError(f"landmark {key}: position must be 3 finite numbers (m), got {spec.get('position')!r}")
+        R, p = self.user.body_pose(body)
+        return p + R @ ca.DM(local)
 
     # --- device points ------------------------------------------------------------------------------------
     def point(self, link: str, name: str, end: int | None = None):

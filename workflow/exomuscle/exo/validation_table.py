@@ -61,11 +61,14 @@ def validation_row(task: str, cost: str, solve: str, reference: str, id_csv: str
 
 
 def validation_table(cases: list[dict], out_csv: str) -> pd.DataFrame:
-    """cases: {task, cost, solve, reference, id_csv}; the study's values beside ours (thesis_<column>)."""
+    """cases: {task, cost, solve, reference, id_csv[, device]}; the study's values beside ours (thesis_<column>);
+    `device` names the device.json the user wore (the customised one, or its refit to another subject)."""
     thesis = pd.read_csv(THESIS, comment="#").set_index(["task", "cost"])
     rows = []
     for c in cases:
         row = validation_row(c["task"], c["cost"], c["solve"], c["reference"], c["id_csv"])
+        if "device" in c:
+            row["device"] = c["device"]
         key = (c["task"], c["cost"])
         for col in THESIS_COLUMNS:
             row[f"thesis_{col}"] = thesis.loc[key, col] if key in thesis.index else float("nan")
