@@ -17,7 +17,7 @@ from exomuscle.core import provenance
 from exomuscle.core.checksums import checksums
 from exomuscle.core.io import read_mot
 from golden.baseline import check, tolerance
-from workflow_copy import SNAKEMAKE, copy_workflow, job_counts
+from workflow_copy import SNAKEMAKE, copy_workflow, job_counts, local_env
 from workflow_copy import snakemake as _snakemake
 
 pytestmark = pytest.mark.slow
@@ -136,7 +136,7 @@ def test_invalid_config_stops_before_any_job(workflow_run):
     extra = workflow_run / "bad.yaml"
     extra.write_text(yaml.safe_dump({"kinematics": {"filter": {"cutoff_hz": -1}}}))
     proc = subprocess.run([*SNAKEMAKE, "-n", "--cores", "1", "--configfile", "tiny.yaml", str(extra)],
-                          cwd=workflow_run, capture_output=True, text=True)
+                          cwd=workflow_run, capture_output=True, text=True, env=local_env())
     assert proc.returncode != 0
     assert "kinematics.filter.cutoff_hz" in proc.stdout + proc.stderr
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from workflow_copy import REPO, SNAKEMAKE, copy_workflow
+from workflow_copy import REPO, SNAKEMAKE, copy_workflow, local_env
 from workflow_copy import snakemake as _snakemake
 
 pytestmark = pytest.mark.slow
@@ -44,7 +44,7 @@ def _written_paths(dry_run: str) -> list[str]:
 def test_a_study_name_leaving_results_is_refused_and_nothing_is_written(work, study):
     before, outside_before = _files(work), _files(work.parent)
     proc = subprocess.run([*SNAKEMAKE, "--cores", "1", "-n", "--config", f"study={study}"], cwd=work,
-                          capture_output=True, text=True)
+                          capture_output=True, text=True, env=local_env())
     output = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert f"study: {study!r} is not allowed (letters, digits, _ and - only, no spaces or dots)" in output

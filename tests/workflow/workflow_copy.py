@@ -1,13 +1,31 @@
 """What the workflow tests share: a copy of the workflow to run in, Snakemake run in it, and the jobs a dry run
 plans."""
+import atexit
+import functools
+import os
 import re
 import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+@functools.cache
+def local_env() -> dict[str, str]:
+    """The environment of a Snakemake run on this machine, without SLURM's 10 s probe. Where SLURM's client tools
+    are installed (sinfo on PATH: the local cluster's start installs them), the SLURM executor plugin runs
+    `scontrol show config` as Snakemake loads its plugins, whatever the executor, and with no controller answering
+    it waits for its 10 s timeout (9.0 s measured). A local run uses no SLURM, so a `scontrol` that fails at once
+    goes first on PATH and the plugin takes its default (no MinJobAge). The cluster tests keep the real tools."""
+    shim = Path(tempfile.mkdtemp(prefix="exomuscle-no-scontrol-"))
+    atexit.register(shutil.rmtree, shim, True)
+    (shim / "scontrol").write_text("#!/bin/sh\nexit 1\n")
+    (shim / "scontrol").chmod(0o755)
+    return {**os.environ, "PATH": f"{shim}{os.pathsep}{os.environ.get('PATH', '')}"}
 
 
 def copy_workflow(work: Path) -> Path:
@@ -20,7 +38,8 @@ def copy_workflow(work: Path) -> Path:
 
 def snakemake(workdir: Path, *args: str) -> str:
     """Snakemake on 2 cores in `workdir`; its output, or an AssertionError with the end of it."""
-    proc = subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=workdir, capture_output=True, text=True)
+    proc = subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=workdir, capture_output=True, text=True,
+                          env=local_env())
     if proc.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
     return proc.stdout + proc.stderr
