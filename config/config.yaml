@@ -253,6 +253,7 @@ exo:
     n_intervals: 20
     codegen: false
     shared_springs: true
+    torque_weights: {}
     ipopt: {tol: 1.0e-8, max_iter: 3000}
     spring_bounds: {stiffness_nm_per_rad: [0.0, 10.0], rest_angle_rad: [-3.1416, 3.1416], gas_force_n: [0.0, 300.0]}
     selection: {stiffness_step_nm_per_rad: 0.05, rest_angle_step_deg: 1.0, force_step_n: 5.0, motor_margin: 0.0}

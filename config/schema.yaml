@@ -1416,6 +1416,11 @@ properties:
             description: A trial that frees its springs solves every task in one NLP sharing them (one spring set, ocp.shared); false solves each task on its own (one optimum per task, then the selection's conservative choice).
             type: boolean
             default: true
+          torque_weights:
+            description: "The weight beta of each named user coordinate in Q = integral of sum beta Q_H^2 (Eq. 5.6; the others keep 1, as Eq. 4.5 has it), e.g. 0 on the shoulder girdle's five coordinates to price only the joints the device assists. Empty - the study's Q over every coordinate. config/README.md (exo.sizing) has what it changes."
+            type: object
+            additionalProperties: {description: "A coordinate's beta (dimensionless, 0 - left out of Q).", type: number, minimum: 0}
+            default: {}
           ipopt:
             description: IPOPT options over the engine's defaults.
             additionalProperties: true

@@ -158,6 +158,13 @@ def test_sizing_settings_refuse_a_missing_weight():
                                     "spring_bounds": {"stiffness_nm_per_rad": [2.0, 1.0]}})
 
 
+def test_the_sizings_torque_weights_reach_its_ocp_settings():
+    weights = {"p_T": 1.0, "p_Q": 1.0, "p_A": 0.0}
+    assert SizingSettings.from_config({"weights": weights}).ocp_settings().torque_weights == {}
+    settings = SizingSettings.from_config({"weights": weights, "torque_weights": {"sc_elevation": 0}})
+    assert settings.ocp_settings().torque_weights == {"sc_elevation": 0.0}
+
+
 @pytest.mark.slow
 def test_an_elbow_motor_lowers_the_elbows_rms_torque_and_leaves_the_others(study, model, efe_data, catalogue):
     """E.FE on 4 intervals, the same device (same mass) with and without the elbow motor driving: the elbow's RMS

@@ -124,6 +124,24 @@ def test_objective_terms_on_a_hand_computed_trajectory(model, efe_data):
     assert Mu == pytest.approx(len(MUSCLES) * 0.125**2 * duration, rel=1e-12)
 
 
+def test_torque_weights_price_only_the_coordinates_they_name(model, efe_data):
+    """torque_weights (exo.sizing's option): β 0 on the elbow, 4 on shoulder flexion, 1 on the rest; Q_H held at c on
+    the elbow and shoulder flexion and at 2c on the wrist: Q = (4 + 4) c²·t."""
+    settings = OCPSettings(model="aom", n_intervals=4, codegen=False,
+                           torque_weights={"elbow_flexion": 0.0, "shoulder_flexion": 4.0})
+    ocp = prepare_ocp(model, efe_data, settings)
+    names, traj = list(ocp.problem.coordinates), ocp.unpack(ocp.initial_guess())
+    c = 1.5
+    traj.controls["Q_H"][:] = 0.0
+    for name, value in (("elbow_flexion", c), ("shoulder_flexion", c), ("wrist_flexion", 2 * c)):
+        traj.controls["Q_H"][names.index(name)] = value
+    duration = ocp.grid.t_nodes[-1] - ocp.grid.t_nodes[0]
+    assert ocp.term_values(ocp.pack(traj))["Q"] == pytest.approx(8 * c**2 * duration, rel=1e-12)
+    with pytest.raises(KeyError, match=r"torque_weights: \['elbow'\] are not coordinates"):
+        prepare_ocp(model, efe_data, OCPSettings(model="aom", n_intervals=4, codegen=False,
+                                                 torque_weights={"elbow": 0.0}))
+
+
 def test_smooth_cube_root_is_odd_and_exact_away_from_zero():
     s = np.array([-8.0, -1e-6, 0.0, 1e-6, 27.0, 1e12])
     y = np.asarray(smooth_cbrt(s, 1e-3), dtype=float).ravel()

@@ -51,6 +51,7 @@ class SizingSettings:
     spring_bounds: SpringBounds = SpringBounds()
     codegen: bool = True
     shared_springs: bool = True
+    torque_weights: Mapping[str, float] = field(default_factory=dict)  # β per coordinate in Q (empty: Eq. 4.5's 1)
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> "SizingSettings":
@@ -64,10 +65,12 @@ class SizingSettings:
             raise ValueError(f"exo.sizing.n_intervals must be at least 1, got {cfg.get('n_intervals')}")
         return cls({k: float(v) for k, v in weights.items()}, int(cfg.get("n_intervals", 20)),
                    dict(cfg.get("ipopt", {})), SpringBounds.from_config(cfg.get("spring_bounds", {})),
-                   bool(cfg.get("codegen", True)), bool(cfg.get("shared_springs", True)))
+                   bool(cfg.get("codegen", True)), bool(cfg.get("shared_springs", True)),
+                   {k: float(v) for k, v in cfg.get("torque_weights", {}).items()})
 
     def ocp_settings(self) -> OCPSettings:
-        return OCPSettings(model="aom", n_intervals=self.n_intervals, ipopt=dict(self.ipopt), codegen=self.codegen)
+        return OCPSettings(model="aom", n_intervals=self.n_intervals, ipopt=dict(self.ipopt), codegen=self.codegen,
+                           torque_weights=dict(self.torque_weights))
 
 
 def time_rms(values: np.ndarray, quadrature: np.ndarray) -> np.ndarray:

@@ -6,7 +6,8 @@ arm-and-muscles model (AMM) with one muscle cost.
   NLP; a prototype measured it several times faster than the explicit M⁻¹ form, for the same solution), the
   tracking term T = ∫ |q − q_id|², and the arm's inverse dynamics as the generalised force the motion requires;
 - `joint_torques`: the residual actuators Q_H, their term Q = ∫ Σ β Q_H² (β = `beta_elbow` on the elbow when
-  muscles are present, 1 elsewhere), applied to every coordinate;
+  muscles are present, 1 elsewhere, or `torque_weights`' value on the coordinates it names), applied to every
+  coordinate;
 - `muscles` (AMM): the seven forces F_M in [0, F_max], the muscle term Mu = ∫ Ω(F) with Ω Crowninshield's,
   Forster's or Wen's cost (ocp.costs), applied through the moment arms as D(q)ᵀ F; and the force-rate term
   dF ≈ ∫ Σ (Ḟ/F_max)² dt over neighbouring control samples (parts.RateTerm), weighted by p_dF, a setting rather
@@ -18,7 +19,7 @@ arm-and-muscles model (AMM) with one muscle cost.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import casadi as ca
 import numpy as np
@@ -83,6 +84,9 @@ class OCPSettings(Transcription):
     velocity_bound: float = 20.0     # rad/s
     torque_bound: float = 500.0      # N·m
     force_rate_weight: float = 1e-3  # p_dF of the force-rate term dF = ∫ Σ (Ḟ/F_max)² dt (s⁻¹) at STUDY_P_MU; AMM only
+    # β of the named coordinates in Q = ∫ Σ β Q_H² (the others keep theirs): the sizing's option of pricing only the
+    # joints the device assists (exo.sizing.torque_weights); empty in every study model
+    torque_weights: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -157,6 +161,11 @@ class StudyModel:
         beta = np.ones(self.n)
         if self.muscles:
             beta[self.elbow] = self.settings.beta_elbow
+        unknown = sorted(set(self.settings.torque_weights) - set(names))
+        if unknown:
+            raise KeyError(f"torque_weights: {unknown} are not coordinates of the model ({', '.join(names)})")
+        for name, weight in self.settings.torque_weights.items():
+            beta[names.index(name)] = float(weight)
         torques = ControlBlock("Q_H", names, -bound, bound, lambda s: s["tau"],
                                columns=tuple(f"{n}_torque" for n in names),
                                sto_columns=tuple(f"{n}_moment" for n in names))
