@@ -136,8 +136,8 @@ SHARED = Path(os.environ.get("EXOMUSCLE_DATA_ROOT", REPO.parent / "shared"))
 @pytest.mark.skipif(not (SHARED / "motion").is_dir(), reason=f"the shared recordings are not at {SHARED}")
 def test_a_task_of_another_subject_is_validated_with_the_device_refitted_to_that_subject(tmp_path):
     """The real-data study: ES and ZC are SLT_RD's (the device is customised on them), AR is ADL007's. A dry run of
-    its validation plans one refit, to ADL007 over AR, and AR's solves and inverse dynamics read that device; ES's
-    and ZC's read the customised one."""
+    its validation plans one refit, to ADL007 over AR, and its figure, and AR's solves and inverse dynamics read that
+    device; ES's and ZC's read the customised one."""
     copy_workflow(tmp_path)
     (tmp_path / "root.yaml").write_text(f"data_root: {SHARED}\n")
     out = snakemake(tmp_path, "exo_validation", "-n", "--configfile", "config/public_data.yaml", "root.yaml")
@@ -152,6 +152,8 @@ def test_a_task_of_another_subject_is_validated_with_the_device_refitted_to_that
     assert "results/exo/public/users/ADL007/device.json" in refits[0]["output"]
     assert "results/kinematics/public/calibration/ADL007/model.json" in refits[0]["input"]
     assert not any("/es/" in p or "/zc/" in p for p in refits[0]["input"])  # over ADL007's task alone
+    (figure,) = [j for j in jobs if j["rule"] == "exo_figure_user"]  # the refitted device on ADL007's arm
+    assert figure["output"] == ["results/exo/public/users/ADL007/device_on_arm.png"]
     users = {"results/exo/public/device.json": set(), "results/exo/public/users/ADL007/device.json": set()}
     for job in jobs:
         if job["rule"] in ("exo_validation_solve", "exo_validation_id"):

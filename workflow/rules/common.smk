@@ -554,8 +554,15 @@ def exo_validation_solve_inputs(wildcards):
             **forces_weights_inputs(SimpleNamespace(variant=vocab.variant_of("amm", wildcards.cost)))}
 
 
+def exo_users():
+    """The subjects of exo.validation.tasks other than exo.tasks' one, each wearing the device refitted to them."""
+    return sorted({task_subject(t) for t in exo_validation_tasks()} - {exo_subject()})
+
+
 def exo_validation_outputs():
-    return [f"{EXO_DIR}/validation.csv"] + expand(f"{FIG}/exo/validation_{{task}}.png", task=exo_validation_tasks())
+    """validation.csv, a figure per task and, for each other user, the refitted device on their arm."""
+    return ([f"{EXO_DIR}/validation.csv"] + expand(f"{FIG}/exo/validation_{{task}}.png", task=exo_validation_tasks())
+            + [f"{EXO_USERS_DIR}/{s}/device_on_arm.png" for s in exo_users()])
 
 
 def exo_validation_in_all():
@@ -662,6 +669,7 @@ def summary_figures():
     if exo_in_all():
         f.append((5, f"{EXO_DIR}/device_on_arm.png", "Figure 5.4", "exo_device_on_arm"))
     if exo_validation_in_all():
+        f += [(5, f"{EXO_USERS_DIR}/{s}/device_on_arm.png", "Figure 5.4", "exo_device_on_arm") for s in exo_users()]
         f += [(5, f"{FIG}/exo/validation_{t}.png", VALIDATION_FIGURES.get(t, ""), "exo_validation")
               for t in exo_validation_tasks()]
     if exo_misalignment_in_all():

@@ -135,6 +135,25 @@ rule exo_figure:
         "../scripts/exo_figure.py"
 
 
+# The refitted device on its user's arm, as exo_figure draws the customised one.
+use rule exo_figure as exo_figure_user with:
+    input:
+        unpack(lambda w: exo_task_inputs(tasks=exo_user_tasks(w.subject), key="exo.validation.tasks")),
+        device=f"{EXO_USERS_DIR}/{{subject}}/device.json",
+    output:
+        figure=report(f"{EXO_USERS_DIR}/{{subject}}/device_on_arm.png", caption="../report/exo_device_on_arm.rst",
+                      category="Exoskeleton", subcategory="{subject}"),
+    params:
+        tasks=lambda w: exo_user_tasks(w.subject),
+        figure=EXO["figure"],
+        lab_up_axis=config["recordings"]["lab_up_axis"],
+        gravity=config["dynamics"]["gravity_m_s2"],
+    log:
+        f"logs/{STUDY}/exo/users/{{subject}}_figure.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/users/{{subject}}_figure.tsv"
+
+
 rule exo_sizing_trial:
     input:
         unpack(exo_task_inputs),
