@@ -112,7 +112,7 @@ rule exo:
 
 rule exo_validation:
     input:
-        exo_validation_outputs(),
+        lambda w: exo_validation_outputs(),  # checked only when the target is asked for
 
 
 rule exo_misalignment:

@@ -566,7 +566,9 @@ def exo_validation_outputs():
 
 
 def exo_validation_in_all():
-    return exo_in_all() and EXO_VAL["enabled"] and FORCES["enabled"]
+    """exo.validation.enabled puts it in rule all, for a study that has every exo task and every validation task."""
+    tasks = EXO_VAL["tasks"] or EXO["tasks"]
+    return exo_in_all() and EXO_VAL["enabled"] and FORCES["enabled"] and all(t in TASKS for t in tasks)
 
 
 # --- the misalignment sweep (exo_validation.smk): the validation's device with its axes moved off the user's ------
