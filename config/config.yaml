@@ -239,6 +239,7 @@ exo:
       shoulder: {roles: [shoulder_abduction, shoulder_flexion], translation_direction: [0.0, 1.0, 0.0],
                  rotation_axis: [1.0, 0.0, 0.0]}
     braces: [rigid]
+    cross_starts: false
     codegen: true
   bushing:
     translational_stiffness_n_per_m: [3700.0, 2250.0, 3150.0]

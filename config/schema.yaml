@@ -1341,6 +1341,10 @@ properties:
             minItems: 1
             uniqueItems: true
             default: [rigid]
+          cross_starts:
+            description: "With braces naming bushing, solve each compliant point again from every compliant solution of the points sharing a group with it (the aligned point shares every group; its own solution included) and keep the converged one of lowest objective (exomuscle.exo.compliant, CompliantBraces.best_of) - with soft braces the objective is flat across force sharings and one start lands in one of several optima. The kept solves go to results/exo/<study>/misalignment/bushing_crossed/<axis>/<offset>/<task>/<cost>/ and take the bushing rows of misalignment.csv; stats.json's started_from lists every start with its status, iterations and objective. A group of n offsets costs n + 1 more solves per point."
+            type: boolean
+            default: false
       bushing:
         description: "Compliant braces (exomuscle.exo.compliant) - each brace a linear six-degree-of-freedom bushing, as OpenSim's BushingForce, in the segment's frame (x anterior, y along the segment towards proximal, z lateral in the neutral pose). The default stiffness is the upper-arm physical human-exoskeleton interface of Schiebl et al. 2025 (Sensors 25(15) 4605, Appendix B.1, subject-group linear regressions, the mean of the two directions of each axis) - translation caudo-cranial (x in overhead postures) 3.2 and 4.2 N/mm, disto-proximal (y) 2.4 and 2.1, latero-medial (z) 3.5 and 2.8; rotation 0.18 and 0.19, 0.03 and 0.04, 0.22 and 0.20 N·m per degree. The forearm brace gets the same figures (no forearm measurement at hand). The deflection is quasi-static (exomuscle.exo.compliant says why), so the bushing has no damping."
         type: object

@@ -591,13 +591,15 @@ def exo_misalignment_cases():
     return [(p, t, c, b) for b in EXO_MIS["braces"] for p in sweep_points(EXO_MIS) for t in tasks for c in costs]
 
 
-def exo_misalignment_solve(point, task, cost, braces="rigid"):
+def exo_misalignment_solve(point, task, cost, braces="rigid", crossed=None):
     """A sweep point's solve folder: with rigid braces the aligned point is the validation's own solve; the compliant
-    braces' solves, the aligned one too, are under misalignment/bushing/."""
+    braces' solves, the aligned one too, are under misalignment/bushing/, or with exo.misalignment.cross_starts
+    (`crossed` None: the config's) the best of their cross-starts under misalignment/bushing_crossed/."""
     from exomuscle.exo.misalignment import ZERO
 
     if braces == "bushing":
-        return f"{EXO_MIS_DIR}/bushing/{point.axis}/{point.name}/{task}/{cost}"
+        crossed = EXO_MIS["cross_starts"] if crossed is None else crossed
+        return f"{EXO_MIS_DIR}/{'bushing_crossed' if crossed else 'bushing'}/{point.axis}/{point.name}/{task}/{cost}"
     if point.axis == ZERO:
         return f"{EXO_VAL_DIR}/{task}/{cost}"
     return f"{EXO_MIS_DIR}/{point.axis}/{point.name}/{task}/{cost}"
@@ -614,6 +616,16 @@ def exo_misalignment_solve_inputs(wildcards):
     """A sweep solve's inputs: the validation solve's, with the offset's device in place of the customised one."""
     return {**exo_validation_solve_inputs(wildcards), "device": exo_misalignment_device(wildcards.axis,
                                                                                           wildcards.offset)}
+
+
+def exo_cross_starts(wildcards):
+    """label -> first-round compliant solve of every sweep point sharing a group with the point of `wildcards` (the
+    aligned point shares every group), itself included: the starts of its cross-starts."""
+    from exomuscle.exo.misalignment import ZERO, point_named, sweep_points
+
+    point = point_named(wildcards.axis, wildcards.offset)
+    return {f"{p.axis}/{p.name}": exo_misalignment_solve(p, wildcards.task, wildcards.cost, "bushing", crossed=False)
+            for p in sweep_points(EXO_MIS) if point.axis == ZERO or p.axis in (ZERO, point.axis)}
 
 
 def exo_misalignment_outputs():

@@ -47,6 +47,7 @@ from exomuscle.exo.part import Motors, _Guess
 from exomuscle.exo.definition import Cut
 from exomuscle.exo.symbolic import SymbolicDevice, vee_skew
 from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Constant, Dynamics, Part, PathConstraint
+from exomuscle.ocp.results import objective
 
 RIGID, BUSHING = "rigid", "bushing"
 # the part's constant: K (6 per brace), an NLP parameter, so the continuation's steps rebuild nothing
@@ -276,6 +277,32 @@ class CompliantBraces:
             if sol.success:
                 start = sol.primal_dual if primal_dual else {"x": sol.w}
         return sol, steps
+
+    def best_of(self, ocp, weights: Mapping[str, float], starts: Mapping[str, Mapping[str, np.ndarray]]):
+        """`ocp` (this part's problem) solved at the bushing's stiffness from each of `starts` (label -> a primal-dual
+        solution of a problem with the same layout: another sweep point's device), keeping the converged solution
+        of lowest objective (none converged: the lowest of all, flagged by its status).
+
+        Why: with soft braces the objective is flat across force sharings (config/README.md, exo.bushing), so one
+        start lands in one of several optima; cross-starting each sweep point from its neighbours' solutions
+        keeps the best optimum found for that problem, and a point's C can then be read as its offset's effect.
+        Returns the kept solution, its label and one record per start (label, status, iterations, wall_s,
+        objective)."""
+        if not starts:
+            raise ValueError("cross-starts: no start solution given")
+        n = ocp.initial_guess().size
+        tried = []
+        for label, start in starts.items():
+            if np.asarray(start["x"]).size != n:
+                raise ValueError(f"cross-start {label!r}: its solution has {np.asarray(start['x']).size} variables, "
+                                 f"this problem {n} (not the same device layout)")
+            sol = ocp.solve(weights, warm_start=dict(start), constants=self.stiffness(1.0))
+            total = objective(sol)["total"]
+            tried.append((label, sol, {"start": label, "status": sol.status, "iterations": sol.iterations,
+                                       "wall_s": sol.wall_s, "success": sol.success, "objective": total}))
+        pool = [t for t in tried if t[1].success] or tried
+        label, sol, _ = min(pool, key=lambda t: t[2]["objective"])
+        return sol, label, [t[2] for t in tried]
 
     # --- what a solution gives ----------------------------------------------------------------------------------
     def device_coordinates(self, sol) -> np.ndarray:

@@ -42,6 +42,22 @@ log = logging.getLogger(__name__)
 ELBOW_MOTOR = "elbow_flexion"
 # the device motors that assist one user coordinate each (motor name -> coordinate)
 ASSISTED = {"elbow_flexion": "elbow_flexion", "pro_sup": "pro_sup"}
+SOLUTION = "solution.npz"  # a compliant solve's primal-dual solution, the cross-starts' start
+
+
+def write_solution(path: Path, sol) -> None:
+    """A solve's primal-dual solution (x, lam_x, lam_g; NLP units), the start another solve can be warm-started from."""
+    with open(path, "wb") as f:
+        np.savez(f, **sol.primal_dual)
+
+
+def read_solution(path: str | Path) -> dict[str, np.ndarray]:
+    """write_solution's file read back, or an error naming it."""
+    try:
+        with np.load(path) as data:
+            return {k: data[k] for k in ("x", "lam_x", "lam_g")}
+    except (OSError, KeyError, ValueError) as err:
+        raise ValueError(f"{path}: not a solution written by a compliant solve (x, lam_x, lam_g): {err}") from err
 
 
 def rms(x) -> float:
@@ -201,17 +217,30 @@ def spurious_torque_rms_nm(motors: pd.DataFrame, names) -> float:
 
 def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_cfg: dict, muscles_cfg: dict,
                      lab_up_axis: str, gravity_m_s2: float, weights: dict[str, float], weights_source: str,
-                     motor_weight: float, out_dir: str, codegen: bool = True, bushing: Bushing | None = None) -> dict:
+                     motor_weight: float, out_dir: str, codegen: bool = True, bushing: Bushing | None = None,
+                     starts: Mapping[str, str] | None = None) -> dict:
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
     (exo.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem through
-    exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve)."""
+    exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve), and its
+    primal-dual solution kept in solution.npz. `starts` (label -> another compliant solve's solution.npz): the
+    cross-starts instead (CompliantBraces.best_of), the best of one solve from each."""
     ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,
                                       codegen, bushing)
     weights = {**weights, "p_A": motor_weight}
     started = None
-    if compliant is not None:  # from the rigid braces' solution (CompliantBraces.warm_start says why)
+    if starts:
+        if compliant is None:
+            raise ValueError("cross-starts are for compliant braces: give the bushing too")
+        sol, kept, tried = compliant.best_of(ocp, weights, {label: read_solution(path)
+                                                            for label, path in starts.items()})
+        started = {"from": "cross-starts", "kept": kept, "starts": tried}
+        for record in tried:
+            log.info("%s %s: from %s: %s, %d iterations, objective %.8g", task, cost, record["start"],
+                     record["status"], record["iterations"], record["objective"])
+        log.info("%s %s: kept the solve from %s", task, cost, kept)
+    elif compliant is not None:  # from the rigid braces' solution (CompliantBraces.warm_start says why)
         rigid_ocp = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen)[0]
         rigid = rigid_ocp.solve(weights)
         started = {"from": "rigid braces", "status": rigid.status, "iterations": rigid.iterations,
@@ -245,6 +274,8 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
              "brace_force_rms_n": {b: rms(g["force_n"]) for b, g in by_brace},
              "brace_moment_rms_nm": {b: rms(g["moment_nm"]) for b, g in by_brace}}
     record = write_solve(ocp, sol, out, task, extra)
+    if compliant is not None:
+        write_solution(out / SOLUTION, sol)
     log.info("%s %s with the device: %s, %d iterations, %.1f s, muscles' elbow torque RMS %.3f N·m, elbow motor "
              "%.3f N·m", task, cost, record["status"], record["iter"], record["wall_s"],
              extra["muscle_elbow_torque_rms_nm"], extra["elbow_motor_torque_rms_nm"])
