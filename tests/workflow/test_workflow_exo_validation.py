@@ -13,22 +13,15 @@ import numpy as np
 import pandas as pd
 import pytest
 from exomuscle.muscles.definition import MUSCLES
-from workflow_copy import REPO, copy_workflow, planned, run_tiny, snakemake
+from workflow_copy import REPO, copy_workflow, planned, snakemake
 
 pytestmark = pytest.mark.slow
-TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
-        "forces": {"weights": "study", "variants": ["amm-cr"]},
-        "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
-                "validation": {"enabled": True, "costs": ["cr"], "codegen": False},
-                "misalignment": {"groups": ["elbow"], "translation_mm": [0, 20], "rotation_deg": [0, 10],
-                                 "codegen": False}}}
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory) -> Path:
-    work = run_tiny(tmp_path_factory.mktemp("workflow_exo_validation"), TINY, "exo_validation")
-    snakemake(work, "exo_misalignment", "--configfile", "tiny.yaml")
-    return work
+def run(exo_swept) -> Path:
+    """The tiny validation with its sweep (conftest.exo_swept, on EXO_TINY); the tests below go on in it."""
+    return exo_swept[0]
 
 
 def test_the_artifacts(run):

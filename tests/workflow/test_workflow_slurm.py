@@ -15,7 +15,6 @@ whichever jobs run side by side (two at a time on one machine, as the cluster pl
 """
 import os
 import re
-import shutil
 import signal
 import subprocess
 import time
@@ -24,7 +23,7 @@ from pathlib import Path
 import pytest
 import yaml
 from exomuscle.core.checksums import checksums, differences
-from workflow_copy import REPO, SNAKEMAKE, copy_workflow
+from workflow_copy import REPO, SNAKEMAKE, clone_run, copy_workflow, sweep_checksums
 
 pytestmark = pytest.mark.slow
 
@@ -98,12 +97,6 @@ def _solve_started(work: Path) -> bool:
     return logs.is_dir() and any("batch" in p.name for p in logs.iterdir())
 
 
-def _clone(source: Path, work: Path) -> Path:
-    """A copy of a run's folder with its files' times and Snakemake's metadata, so nothing done is redone."""
-    shutil.copytree(source, work, symlinks=True)
-    return work
-
-
 @pytest.fixture(scope="module")
 def kinematics(tmp_path_factory) -> Path:
     """The tiny study's kinematics, run once on this machine: every calibration below starts from a copy."""
@@ -116,7 +109,7 @@ def kinematics(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def reference(kinematics, tmp_path_factory) -> dict[str, str]:
     """Checksums of the uninterrupted one-machine calibration."""
-    work = _clone(kinematics, tmp_path_factory.mktemp("reference") / "run")
+    work = clone_run(kinematics, tmp_path_factory.mktemp("reference") / "run")
     _run(work, TARGET, "--cores", "2", "--configfile", "tiny.yaml")
     sums = checksums(work / "results")
     assert any(p.startswith("rsm/") for p in sums) and any(p.startswith("ocp/") for p in sums)
@@ -124,7 +117,7 @@ def reference(kinematics, tmp_path_factory) -> dict[str, str]:
 
 
 def test_killed_and_resumed_on_one_machine_gives_the_same_artifacts(kinematics, reference, tmp_path):
-    work = _clone(kinematics, tmp_path / "run")
+    work = clone_run(kinematics, tmp_path / "run")
     args = (TARGET, "--cores", "2", "--configfile", "tiny.yaml")
     run = Run(work, *args)
     try:
@@ -182,7 +175,7 @@ def cluster():
 def faulted_cluster_run(cluster, kinematics, tmp_path_factory) -> dict:
     """The calibration through the SLURM profile: Snakemake killed and its jobs cancelled, resumed; in the resumed
     run one solve process killed and slurmd stopped for 20 s. What happened, and the run's checksums."""
-    work = _clone(kinematics, tmp_path_factory.mktemp("cluster") / "run")
+    work = clone_run(kinematics, tmp_path_factory.mktemp("cluster") / "run")
     args = ("--profile", "workflow/profiles/slurm", TARGET, "--configfile", "tiny.yaml")
     first = Run(work, *args)
     try:
@@ -232,3 +225,14 @@ def test_cluster_run_survives_kill_retry_and_slurmd_outage(faulted_cluster_run):
 @pytest.mark.shared
 def test_cluster_artifacts_equal_the_one_machine_run(faulted_cluster_run, reference):
     assert differences(reference, faulted_cluster_run["checksums"]) == []
+
+
+@pytest.mark.shared
+def test_the_misalignment_sweep_on_the_cluster_equals_the_one_machine_run(cluster, exo_validated, exo_swept, tmp_path):
+    """The tiny validation's sweep (conftest.EXO_TINY: two devices, their two solves, the table) through
+    workflow/profiles/slurm: every solve a cluster job, and every file of the sweep hashes as the one-machine run's."""
+    work = clone_run(exo_validated, tmp_path / "run")
+    out = _run(work, "--profile", "workflow/profiles/slurm", "exo_misalignment", "--configfile", "tiny.yaml")
+    assert "SLURM run ID" in out and out.count("submitted with SLURM jobid") >= 4, out[-3000:]
+    assert differences(exo_swept[1], sweep_checksums(work)) == []
+    assert any(p.endswith("misalignment.csv") for p in exo_swept[1])

@@ -36,6 +36,12 @@ def copy_workflow(work: Path) -> Path:
     return work
 
 
+def clone_run(source: Path, work: Path) -> Path:
+    """A copy of a run's folder with its files' times and Snakemake's metadata, so nothing done is redone."""
+    shutil.copytree(source, work, symlinks=True)
+    return work
+
+
 def snakemake(workdir: Path, *args: str) -> str:
     """Snakemake on 2 cores in `workdir`; its output, or an AssertionError with the end of it."""
     proc = subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=workdir, capture_output=True, text=True,
@@ -68,3 +74,20 @@ def run_tiny(work: Path, config: dict, target: str) -> Path:
     (work / "tiny.yaml").write_text(yaml.safe_dump(config))
     snakemake(work, target, "--configfile", "tiny.yaml")
     return work
+
+
+# ES with Crowninshield's cost at the study's weights, the device customised on 3 frames; the sweep moves the elbow
+# axis 20 mm and 10°
+EXO_TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
+            "forces": {"weights": "study", "variants": ["amm-cr"]},
+            "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
+                    "validation": {"enabled": True, "costs": ["cr"], "codegen": False},
+                    "misalignment": {"groups": ["elbow"], "translation_mm": [0, 20], "rotation_deg": [0, 10],
+                                     "codegen": False}}}
+
+
+def sweep_checksums(work: Path) -> dict[str, str]:
+    """The hashes of the misalignment sweep's CSV and JSON files of a run (exomuscle.core.checksums)."""
+    from exomuscle.core.checksums import checksums
+
+    return {path: digest for path, digest in checksums(work / "results").items() if "misalignment" in path}
