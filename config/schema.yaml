@@ -1342,7 +1342,7 @@ properties:
             uniqueItems: true
             default: [rigid]
           cross_starts:
-            description: "With braces naming bushing, solve each compliant point again from every compliant solution of the points sharing a group with it (the aligned point shares every group; its own solution included) and keep the converged one of lowest objective (exomuscle.exo.compliant, CompliantBraces.best_of) - with soft braces the objective is flat across force sharings and one start lands in one of several optima. The kept solves go to results/exo/<study>/misalignment/bushing_crossed/<axis>/<offset>/<task>/<cost>/ and take the bushing rows of misalignment.csv; stats.json's started_from lists every start with its status, iterations and objective. A group of n offsets costs n + 1 more solves per point."
+            description: "With braces naming bushing, solve each compliant point again from every compliant solution of the points sharing a group with it (the aligned point shares every group; its own solution included) and keep the converged one of lowest objective (exomuscle.exo.compliant, CompliantBraces.best_of) - with soft braces the objective is flat across force sharings and one start lands in one of several optima. The kept solves go to results/exo/<study>/misalignment/bushing_crossed/<axis>/<offset>/<task>/<cost>/ and take the bushing rows of misalignment.csv; stats.json's started_from lists every start with its status, iterations and objective. Each start is one more warm-started solve - the aligned point has every point's solution as a start, an offset those of its group and the aligned one."
             type: boolean
             default: false
       bushing:
