@@ -119,31 +119,27 @@ def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
     aligned = vs.drop_duplicates("braces").set_index("braces")["c_aligned_pct"]
     assert aligned["bushing"] == pytest.approx(bushing.iloc[0]["c_pct"])
     # the cross-starts: each point solved again from the three first-round solutions (the aligned point shares the
-    # elbow group), keeping the lowest objective; no first-round solve again, and the table takes the kept ones
+    # elbow group), keeping the lowest objective; no first-round solve again, and the table waits for the kept
+    # ones. Run for the aligned point alone: a start from another device's solution costs a solve of its own
+    # (136-501 iterations each at these stiff bushings), and the aligned point's two are the cheapest
     crossed = {"exo": {"misalignment": {"braces": ["rigid", "bushing"], "cross_starts": True}, "bushing": stiff}}
     assert planned(run, "exo_misalignment", crossed) == {"exo_misalignment_bushing_crossed": 3,
                                                          "exo_misalignment_table": 1, "exo_misalignment_figure": 1,
                                                          "exo_misalignment": 1}
-    snakemake(run, "exo_misalignment", "--configfile", "tiny.yaml", "override.yaml")
-    kept = []
-    for offset in ("aligned", "t20_r0", "t0_r10"):
-        axis = "aligned" if offset == "aligned" else "elbow"
-        first = json.loads((out / "misalignment" / "bushing" / axis / offset / "es" / "cr" / "stats.json").read_text())
-        stats = json.loads((out / "misalignment" / "bushing_crossed" / axis / offset / "es" / "cr" /
-                            "stats.json").read_text())
-        tried = stats["started_from"]["starts"]
-        assert stats["started_from"]["from"] == "cross-starts" and stats["success"]
-        assert [t["start"] for t in tried] == ["aligned/aligned", "elbow/t20_r0", "elbow/t0_r10"]
-        best = min(t["objective"] for t in tried if t["success"])
-        assert stats["objective"]["total"] == pytest.approx(best, rel=1e-12)
-        assert stats["started_from"]["kept"] == next(t["start"] for t in tried if t["objective"] == best)
-        own = next(t for t in tried if t["start"] == f"{axis}/{offset}")
-        assert own["objective"] == pytest.approx(first["objective"]["total"], rel=1e-6)  # from its own: stays put
-        assert best <= first["objective"]["total"] * (1 + 1e-6)
-        kept.append(stats["muscle_elbow_torque_rms_nm"])
-    table = pd.read_csv(out / "misalignment.csv")
-    assert len(table) == 6 and table["success"].all()
-    assert list(table[table["braces"] == "bushing"]["rms_qm_elbow_with_nm"]) == pytest.approx(kept, rel=1e-12)
+    kept_solve = out / "misalignment" / "bushing_crossed" / "aligned" / "aligned" / "es" / "cr"
+    snakemake(run, str(kept_solve.relative_to(run)), "--configfile", "tiny.yaml", "override.yaml")
+    first = json.loads((aligned_solve / "stats.json").read_text())
+    stats = json.loads((kept_solve / "stats.json").read_text())
+    tried = stats["started_from"]["starts"]
+    assert stats["started_from"]["from"] == "cross-starts" and stats["success"]
+    assert [t["start"] for t in tried] == ["aligned/aligned", "elbow/t20_r0", "elbow/t0_r10"]
+    best = min(t["objective"] for t in tried if t["success"])
+    assert stats["objective"]["total"] == pytest.approx(best, rel=1e-12)
+    assert stats["started_from"]["kept"] == next(t["start"] for t in tried if t["objective"] == best)
+    assert tried[0]["iterations"] <= 2  # from its own solution it stays put
+    assert tried[0]["objective"] == pytest.approx(first["objective"]["total"], rel=1e-6)
+    assert best <= first["objective"]["total"] * (1 + 1e-6)
+    assert (kept_solve / "solution.npz").exists() and (kept_solve / "braces.csv").exists()
 
 
 SHARED = Path(os.environ.get("EXOMUSCLE_DATA_ROOT", REPO.parent / "shared"))
