@@ -195,7 +195,9 @@ rule exo_misalignment_bushing_solve:
         "../scripts/exo_validation_solve.py"
 
 
-rule exo_misalignment_bushing_crossed:
+# with exo.misalignment.cross_starts: the compliant solve again from its group's first-round solutions (common.smk,
+# exo_cross_starts), the lowest objective kept
+use rule exo_misalignment_bushing_solve as exo_misalignment_bushing_crossed with:
     input:
         unpack(exo_misalignment_solve_inputs),
         resources=MUSCLE_RESOURCES + EXO_RESOURCES,
@@ -207,23 +209,13 @@ rule exo_misalignment_bushing_crossed:
         codegen=EXO_MIS["codegen"],
         bushing=EXO["bushing"],
         start_labels=lambda w: list(exo_cross_starts(w)),
-    wildcard_constraints:
-        axis=r"[a-z_]+",
-        offset=r"aligned|t[0-9p]+_r[0-9p]+",
-        task=vocab.wildcard(vocab.TASKS),
-        cost=vocab.wildcard(vocab.COSTS),
-    threads: 1
     log:
         f"logs/{STUDY}/exo/misalignment/bushing_crossed_{{axis}}_{{offset}}_{{task}}_{{cost}}.log",
     benchmark:
         f"benchmarks/out/{STUDY}/exo/misalignment/bushing_crossed_{{axis}}_{{offset}}_{{task}}_{{cost}}.tsv"
-    conda:
-        ENV
     resources:
         mem_mb=4000,
         runtime=240,
-    script:
-        "../scripts/exo_validation_solve.py"
 
 
 rule exo_misalignment_table:

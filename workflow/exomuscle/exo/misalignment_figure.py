@@ -77,7 +77,8 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
             axes[i, j].set_ylim(0.0, max(1.1 * top if np.isfinite(top) else 0.0, MIN_SPAN.get(measure, 0.0), 1e-12))
         axes[0, j].set_title(f"{axis}: {line}", fontsize=9)
         axes[-1, j].set_xlabel("offset (mm)" if column == "offset_mm" else "offset (°)")
-    axes[0, 0].legend(fontsize=6)
+    # beside the last column, where it hides no point (inside, it covered the end of a line)
+    axes[0, -1].legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     compliant = "; dash-dotted, open: compliant braces" if (table["braces"] != RIGID).any() else ""
     # two lines: one would be wider than a two-column figure
     fig.suptitle("device axes off the anatomical axes\n(dashed: the study's C; dotted: without the device"
