@@ -634,8 +634,17 @@ properties:
               rmse_traj_mm: {description: "RMSE_traj (mm) that is tracking enough: 0.1 mm, an order below the study's optimum (0.75 mm) and the markers' accuracy.", type: [number, "null"], exclusiveMinimum: 0, default: 0.1}
               iter: {description: Iterations that are few enough (none by default).,  type: [number, "null"], exclusiveMinimum: 0, default: null}
               rrmse_q_pct: {description: "rRMSE_Q (%) that is close enough to inverse dynamics: 1 %, below the study's 3.5-4.6 % at its optimum.", type: [number, "null"], exclusiveMinimum: 0, default: 1.0}
+          indifference_pct:
+            description: Per response, how far above the design's best run (in percent of that best value) a run is still as desirable as the best (the desirability's low rises to best x (1 + pct/100), as a target does). IPOPT's iteration count moves by a few iterations between neighbouring weights, differences no quadratic follows; judged on the design's own range, they pulled the optimum from bound to bound and cost the searches several iterations (config/README.md). null for none.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              rmse_traj_mm: {description: RMSE_traj's indifference (none by default)., type: [number, "null"], exclusiveMinimum: 0, default: null}
+              iter: {description: "The iterations' indifference: 20 %, three or four iterations at the 15-20 the muscle models take.", type: [number, "null"], exclusiveMinimum: 0, default: 20.0}
+              rrmse_q_pct: {description: rRMSE_Q's indifference (none by default)., type: [number, "null"], exclusiveMinimum: 0, default: null}
           narrow_to_decades:
-            description: Once a search's optimum sits inside its space, each ratio factor wider than this many decades halves around the optimum (never below it) for one more iteration, until every factor is this narrow; null stops at the first space that holds the optimum. A quadratic over the initial four decades misses the responses between its levels by 10-20 % at the optimum (config/README.md).
+            description: Once a search's optimum sits inside its space, one solve there checks its prediction (RSD below 10 % for every response, the verification's criterion); if it misses, each ratio factor wider than this many decades halves around the optimum (never below it) for one more iteration, until every factor is this narrow; null stops at the first space that holds the optimum, without the check. A quadratic over the initial four decades misses the responses between its levels by 10-20 % at the optimum (config/README.md).
             type: [number, "null"]
             exclusiveMinimum: 0
             default: 1.0

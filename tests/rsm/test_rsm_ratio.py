@@ -222,6 +222,20 @@ def test_a_target_caps_the_desirability_and_a_met_response_is_desirable_everywhe
         rsm.Desirability(target=1.0, goal="max").resolved(np.array([0.05, 0.2]))
 
 
+def test_an_indifference_is_a_target_above_the_best_run():
+    """Iterations 15-21 over a design: within 20 % of the fewest (18) every run is as good as the best."""
+    table = pd.DataFrame({"iter": [15.0, 16.0, 18.0, 19.0, 21.0], "rmse_traj_mm": [0.05, 0.2, 0.3, 0.4, 0.5]})
+    cfg = {"responses": {r: {"low": None, "high": None, "shape": 1.0, "weight": 1.0} for r in table}}
+    specs, _ = stage.desirability_specs(table, ("iter", "rmse_traj_mm"), cfg, None, {"iter": 20.0})
+    assert (specs["iter"].low, specs["iter"].high, specs["iter"].target) == (18.0, 21.0, 18.0)
+    np.testing.assert_allclose(specs["iter"](table["iter"]), [1.0, 1.0, 1.0, 2 / 3, 0.0])
+    assert (specs["rmse_traj_mm"].low, specs["rmse_traj_mm"].high) == (0.05, 0.5)  # no band: its observed range
+    specs, _ = stage.desirability_specs(table, ("iter",), cfg, {"iter": 20.0}, {"iter": 20.0})
+    assert specs["iter"].target == 20.0  # the larger of a target and the band
+    specs, _ = stage.desirability_specs(table, ("iter",), cfg, None, {"iter": 50.0})
+    assert specs["iter"].met  # 22.5: every run within it
+
+
 def with_targets(**targets):
     return dict(CFG, ratio=dict(CFG["ratio"], targets={**NO_TARGETS, **targets}))
 
@@ -275,6 +289,7 @@ def test_an_inside_optimum_narrows_the_next_space_instead_of_converging(tmp_path
     d = ratio_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg=cfg)
     r_opt = d["optimum"]["actual"]["r_Q"]
     assert not d["converged"] and not d["final"] and "narrows around it" in d["reason"]
+    assert d["confirm_next"] and "checks its prediction" in d["reason"]  # one solve at the optimum comes first
     low, high = d["next_space"]["r_Q"]
     assert high - low == pytest.approx(2.0) and low <= r_opt <= high and -8.0 <= low and high <= -4.0
 
@@ -305,6 +320,119 @@ def solve_search_iteration(tmp_path, variant, space, responses, cfg, iteration, 
                                    cfg, str(it / "fit"), str(it / "decision.json"), reused_csv=paths["reused"],
                                    earlier_spaces=[dict(s) for s in earlier])
     return table, decision
+
+
+def confirm_search_iteration(tmp_path, variant, previous, responses, cfg, iteration, earlier_fits=(), fail=False):
+    """The confirmation iteration as the workflow runs it: the previous decision's optimum alone (taken from an
+    earlier solve at the same ratios), its fake solve, the check. Returns the design table and the decision."""
+    it = tmp_path / f"it{iteration}"
+    it.mkdir()
+    paths = {k: str(it / f"{k}.{e}") for k, e in (("design", "csv"), ("ocp", "csv"), ("space", "json"),
+                                                   ("reused", "csv"))}
+    before = stage.earlier_solves([str(f / "design_responses.csv") for f in earlier_fits])
+    decision = Decision.read(previous)
+    table = stage.write_confirmation_design(decision, variant, paths["design"], paths["ocp"], paths["space"],
+                                            {"iteration": iteration}, cfg["ratio"], before, paths["reused"])
+    todo = pd.read_csv(paths["ocp"]).merge(table[["point_id", *ratio.factors_of(variant)]], on="point_id")
+    r = {f: todo[f].to_numpy() for f in ratio.factors_of(variant)}
+    todo[["point_id", "p_T", "p_Q", "p_Mu"]].assign(
+        status="Maximum_Iterations_Exceeded" if fail else "Solve_Succeeded", success=not fail, wall_s=0.5, T=1.0,
+        Q=1.0, Mu=0.0, objective=1.0, **{"rrmse_q_pct": np.nan, **{name: fn(r) for name, fn in responses.items()}}
+    ).to_csv(it / "responses.csv", index=False)
+    out = stage.fit_iteration(paths["design"], str(it / "responses.csv"), paths["space"], variant, iteration, cfg,
+                              str(it / "fit"), str(it / "decision.json"), reused_csv=paths["reused"],
+                              earlier_spaces=[dict(decision.space)], previous=decision)
+    return table, out
+
+
+def test_an_inside_optimum_that_its_solve_confirms_ends_the_search_verified(tmp_path, no_figures):
+    """Power laws are exact on the log scale: the prediction at the inside optimum holds, so the space does not
+    narrow, and that one solve is the verification (no other is counted)."""
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"},
+                               narrow_to_decades=1.0))
+    _, d0 = solve_search_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg, 0)
+    assert d0["confirm_next"] and not d0["final"]
+    table, d1 = confirm_search_iteration(tmp_path, "aom", tmp_path / "it0" / "decision.json", responses, cfg, 1,
+                                         [tmp_path / "it0" / "fit"])
+    r_opt = d0["optimum"]["actual"]["r_Q"]
+    assert len(table) == 1 and table["r_Q"].iloc[0] == pytest.approx(r_opt)
+    assert table["p_Q"].iloc[0] == pytest.approx(P_T * 10 ** r_opt)
+    assert d1["kind"] == stage.CONFIRM and d1["final"] and d1["converged"] and d1["next_space"] is None
+    assert (d1["n_solved"], d1["n_reused"]) == (1, 0) and "prediction holds" in d1["reason"]
+    assert set(d1["rsd_pct"]) == {"rmse_traj_mm", "iter"} and max(d1["rsd_pct"].values()) < 1e-6
+    assert d1["optimum"] == d0["optimum"] and d1["space"] == d0["space"]
+    summary = stage.summarise([str(tmp_path / f"it{i}" / "decision.json") for i in range(2)], None, "aom",
+                              str(tmp_path / "final.json"), str(tmp_path / "history.csv"),
+                              str(tmp_path / "verification.csv"), parametrisation="ratio")
+    assert summary["n_solves"] == 5 + 1  # the line's five levels and the confirmation, which is the verification
+    assert summary["verification"]["success"] and max(summary["rsd_pct"].values()) < 1e-6  # from its CSV row
+    assert summary["final_space"] == {"r_Q": (-8.0, -4.0)}
+    history = pd.read_csv(tmp_path / "history.csv")
+    assert history["kind"].tolist() == ["line", "confirm"] and history["rsd_rmse_traj_mm_pct"].iloc[1] < 1e-6
+    with pytest.raises(ValueError, match="has its verification"):
+        stage.summarise([str(tmp_path / f"it{i}" / "decision.json") for i in range(2)], str(tmp_path / "v.csv"),
+                        "aom", str(tmp_path / "f.json"), str(tmp_path / "h.csv"), str(tmp_path / "v2.csv"))
+
+
+@pytest.mark.parametrize("fail", [False, True], ids=["missed", "failed"])
+def test_a_missed_or_failed_confirmation_goes_on_in_the_narrowed_space(tmp_path, no_figures, fail):
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"},
+                               narrow_to_decades=1.0))
+    _, d0 = solve_search_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg, 0)
+    off = {"rmse_traj_mm": lambda r: 1.5 * power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}  # 28 % RSD
+    _, d1 = confirm_search_iteration(tmp_path, "aom", tmp_path / "it0" / "decision.json", off, cfg, 1,
+                                     [tmp_path / "it0" / "fit"], fail=fail)
+    assert not d1["final"] and not d1["converged"] and d1["next_space"] == d0["next_space"]
+    assert not d1.get("confirm_next") and "narrows around it" in d1["reason"]
+    if fail:
+        assert d1["rsd_pct"] == {} and d1["excluded"] == {"0": "Maximum_Iterations_Exceeded"}
+        assert "did not converge (Maximum_Iterations_Exceeded)" in d1["reason"]
+    else:
+        assert d1["rsd_pct"]["rmse_traj_mm"] == pytest.approx(100 * 0.5 / 1.25 / math.sqrt(2), rel=1e-6)
+        assert "misses" in d1["reason"]
+    # the search goes on with the narrowed line, which may take the confirmation's point like any other
+    table, d2 = solve_search_iteration(tmp_path, "aom", d1["next_space"], responses, cfg, 2,
+                                       [tmp_path / "it0" / "fit", tmp_path / "it1" / "fit"],
+                                       [d0["space"], d1["space"]])
+    assert len(table) == 5 + cfg["n_center"] - 1 and d2["n_reused"] >= 2
+
+
+def test_a_confirmation_at_a_point_solved_already_solves_nothing(tmp_path, no_figures):
+    """An optimum on a design level (here the centre, moved there by hand) is a point solved already."""
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    cfg = dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"},
+                               narrow_to_decades=1.0))
+    _, d0 = solve_search_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses, cfg, 0)
+    decision = Decision.read(tmp_path / "it0" / "decision.json")
+    on_level = Optimum(**{**decision.optimum.__dict__, "actual": {"r_Q": -6.0}})
+    Decision(**{**decision.__dict__, "optimum": on_level}).write(tmp_path / "it0" / "decision.json")
+    table, d1 = confirm_search_iteration(tmp_path, "aom", tmp_path / "it0" / "decision.json", responses, cfg, 1,
+                                         [tmp_path / "it0" / "fit"])
+    centre = pd.read_csv(tmp_path / "it0" / "design.csv").query("type == 'center'")["point_id"].iloc[0]
+    assert table["reused_from"].tolist() == [f"it0 point {centre}"]
+    assert len(pd.read_csv(tmp_path / "it1" / "ocp.csv")) == 0
+    assert (d1["n_solved"], d1["n_reused"]) == (0, 1)
+
+
+def test_a_confirmation_needs_the_decision_that_asked_for_it(tmp_path, no_figures):
+    responses = {"rmse_traj_mm": lambda r: power_law(r["r_Q"]), "iter": lambda r: falling(r["r_Q"])}
+    d = ratio_iteration(tmp_path, "aom", {"r_Q": (-8.0, -4.0)}, responses,
+                        cfg=dict(CFG, ratio=dict(CFG["ratio"], scales={"rmse_traj_mm": "log10", "iter": "log10"})))
+    assert d["converged"] and not d.get("confirm_next")  # no narrowing configured: no confirmation either
+    with pytest.raises(ValueError, match="asks for no confirmation"):
+        stage.write_confirmation_design(Decision.read(tmp_path / "decision.json"), "aom", str(tmp_path / "a.csv"),
+                                        str(tmp_path / "b.csv"), str(tmp_path / "c.json"), {}, CFG["ratio"])
+
+
+def test_step_two_starts_on_step_one_narrowed_around_its_confirmed_optimum():
+    """Step 1 confirmed on its first, four-decade line: step 2 takes the one-decade r_Q space step 1 would have
+    narrowed to (the default study's [-7.5, -6.5] around -6.91)."""
+    cfg = dict(CFG["ratio"], narrow_to_decades=1.0)
+    space = ratio.first_space("amm-cr", cfg, {"r_Q": (-8.0, -4.0)}, 1.0e-7, {"r_Q": -6.91})
+    assert space == {"r_Q": (-7.5, -6.5), "r_Mu": (-12.0, -10.0)}
+    assert ratio.first_space("amm-cr", cfg, {"r_Q": (-7.5, -6.5)}, 1.0e-7, {"r_Q": -7.0})["r_Q"] == (-7.5, -6.5)
 
 
 def test_a_narrowed_space_takes_the_solved_points_its_levels_fall_on(tmp_path, no_figures):

@@ -249,7 +249,8 @@ def test_golden_calibration(rsm_run):
 
 def test_ratio_calibration_end_to_end(rsm_run):
     """The ratio parametrisation beside the study's: its own folders and OCP designs, a one-factor step 1, a
-    two-factor step 2, the verification, and both side by side in parametrisation_comparison.csv."""
+    two-factor step 2, a confirmation of an inside optimum or the verification, and both side by side in
+    parametrisation_comparison.csv."""
     rsm_dir = rsm_run / "results" / "rsm" / "tiny" / "ratio"
     ocp_dir = rsm_run / "results" / "ocp" / "tiny" / "efe"
     for variant, factors, runs in (("aom", ["r_Q"], 4 + 3), ("amm-cr", ["r_Q", "r_Mu"], 8 + 3)):
@@ -258,13 +259,16 @@ def test_ratio_calibration_end_to_end(rsm_run):
         assert list(final["final_space"]) == factors
         for i in range(final["iterations"]):
             design = pd.read_csv(rsm_dir / variant / f"it{i}" / "design.csv")
-            assert len(design) == runs
+            decision = json.loads((rsm_dir / variant / f"it{i}" / "decision.json").read_text())
+            confirming = decision["kind"] == "confirm"  # the previous optimum alone
+            assert len(design) == (1 if confirming else runs)
+            assert confirming == (i > 0 and json.loads(
+                (rsm_dir / variant / f"it{i - 1}" / "decision.json").read_text()).get("confirm_next", False))
             assert np.log10(design["p_Q"] / design["p_T"]).to_numpy() == pytest.approx(design["r_Q"].to_numpy())
             assert (design["p_T"] == 1.0e3).all()
             solved = pd.read_csv(ocp_dir / variant / f"rsm-ratio-it{i}" / "responses.csv")
-            decision = json.loads((rsm_dir / variant / f"it{i}" / "decision.json").read_text())
             # the replicates are copies, and a point an earlier iteration solved is taken from it
-            assert len(solved) == decision["n_solved"] == runs - 2 - decision["n_reused"]
+            assert len(solved) == decision["n_solved"] == len(design) - (0 if confirming else 2) - decision["n_reused"]
             taken = design[design["reused_from"].notna()]
             for _, row in taken.iterrows():
                 j, point = row["reused_from"].removeprefix("it").split(" point ")
@@ -273,9 +277,14 @@ def test_ratio_calibration_end_to_end(rsm_run):
             assert decision["n_reused"] == (0 if i == 0 else len(taken))
             if decision.get("optimum"):
                 assert decision["scales"]["rmse_traj_mm"] == "log10"
-                assert (rsm_dir / variant / f"it{i}" / "fit" / "scales.csv").exists()
+                assert (rsm_dir / variant / f"it{i}" / "fit" / "scales.csv").exists() != confirming  # nothing fitted
         assert final["verification"]["success"]
-        verify = pd.read_csv(ocp_dir / variant / "rsm-ratio-verify" / "design.csv")
+        last = final["iterations"] - 1
+        if json.loads((rsm_dir / variant / f"it{last}" / "decision.json").read_text())["kind"] == "confirm":
+            verify = pd.read_csv(rsm_dir / variant / f"it{last}" / "design.csv")  # its solve is the verification
+            assert not (ocp_dir / variant / "rsm-ratio-verify").exists()
+        else:
+            verify = pd.read_csv(ocp_dir / variant / "rsm-ratio-verify" / "design.csv")
         assert verify.iloc[0]["p_Q"] == pytest.approx(final["optimum"]["weights"]["p_Q"])
         assert not (rsm_dir / variant / "final_design_vs_thesis.csv").exists()
     assert json.loads((rsm_dir / "amm-cr" / "pmu_bound.json").read_text())["p_T"] == 1.0e3

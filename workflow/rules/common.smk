@@ -319,10 +319,11 @@ def rsm_params(variant, parametrisation="weights"):
 
         ratio = {"p_T": q["p_T"], "scales": {k: q["scales"][k] for k in responses_of(variant)},
                  "targets": {k: q["targets"][k] for k in responses_of(variant)},
+                 "indifference_pct": {k: q["indifference_pct"][k] for k in responses_of(variant)},
                  "limits": {f: q["limits"][f] for f in factors_of(variant)},
-                 "narrow_to_decades": q["narrow_to_decades"]}
+                 "narrow_to_decades": q["narrow_to_decades"], "levels": q["levels"]}  # step 2 starts on them
         if variant == vocab.ARM_ONLY:
-            ratio = dict(ratio, r_Q=q["r_Q"], levels=q["levels"])
+            ratio = dict(ratio, r_Q=q["r_Q"])
         return {"n_center": r["n_center"], "max_iterations": r["max_iterations"], "desirability": desirability,
                 "ratio": ratio}
     common = {"n_center": r["n_center"], "max_iterations": r["max_iterations"], "coding": r["coding"],
@@ -389,7 +390,10 @@ def rsm_decisions(variant, parametrisation="weights"):
 def rsm_summary_inputs(wildcards, parametrisation):
     decisions = rsm_decisions(wildcards.variant, parametrisation)
     out = {"decisions": decisions, "fit": str(Path(decisions[-1]).parent / "fit")}
-    if Decision.read(decisions[-1]).optimum is not None:
+    from exomuscle.rsm.stage import CONFIRM
+
+    last = Decision.read(decisions[-1])
+    if last.optimum is not None and last.kind != CONFIRM:  # a confirmation's solve is the verification
         out["verification"] = rsm_ocp_responses(wildcards.variant, parametrisation, "verify")
     if wildcards.variant != vocab.ARM_ONLY:
         out["pmu_bound"] = f"{RSM}/{parametrisation}/{wildcards.variant}/pmu_bound.json"

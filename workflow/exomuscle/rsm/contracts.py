@@ -280,7 +280,13 @@ class Decision(_Contract):
     of these (`optimum` None, `final` true, `converged` false). The ratio parametrisation's fitted iterations also
     say on which scale each fitted response was modelled (`scales`: linear or log10), and how many of their runs
     took an earlier iteration's solve (`n_reused`; `n_solved` counts the new solves only). `excluded` names the
-    points whose solve failed (point id -> IPOPT status): left out of the fit, or the reason the search stopped."""
+    points whose solve failed (point id -> IPOPT status): left out of the fit, or the reason the search stopped.
+
+    The ratio search confirms an inside optimum before it narrows the space: the fitted iteration says so
+    (`confirm_next`, its `next_space` the narrowed one), and the next iteration, of kind "confirm", solves that
+    optimum alone. Its decision repeats the fitted iteration's space, optimum and fit, and gives the RSD (%) of
+    predicted against solved per response (`rsd_pct`, {} when the solve failed): below 10 % for every response,
+    the search has converged on a verified optimum; otherwise it goes on in the narrowed space."""
     variant: str
     iteration: int
     kind: str
@@ -300,6 +306,8 @@ class Decision(_Contract):
     scales: dict[str, str] | None = None
     excluded: dict[str, str] | None = None
     n_reused: int | None = None
+    confirm_next: bool = False
+    rsd_pct: dict[str, float | None] | None = None
 
     def __post_init__(self):
         present = [k for k in _FITTED[:-1] if getattr(self, k) is not None]
@@ -326,6 +334,10 @@ class Decision(_Contract):
             out["excluded"] = self.excluded
         if self.n_reused is not None:
             out["n_reused"] = self.n_reused
+        if self.confirm_next:
+            out["confirm_next"] = True
+        if self.rsd_pct is not None:
+            out["rsd_pct"] = self.rsd_pct
         return out
 
     @classmethod
@@ -346,7 +358,9 @@ class Decision(_Contract):
                    next_space=_get(d, at, "next_space", _space, nullable=True),
                    reason=_get(d, at, "reason", _str), scales=_optional(d, at, "scales", _mapping(_str)),
                    excluded=_optional(d, at, "excluded", _mapping(_str)),
-                   n_reused=_optional(d, at, "n_reused", _int), **fitted)
+                   n_reused=_optional(d, at, "n_reused", _int),
+                   confirm_next=_optional(d, at, "confirm_next", _bool) or False,
+                   rsd_pct=_optional(d, at, "rsd_pct", _mapping(_nullable(_number))), **fitted)
 
 
 # --- pmu_bound.json ------------------------------------------------------------------------------------------

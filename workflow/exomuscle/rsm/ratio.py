@@ -79,15 +79,50 @@ def ratios(weights: Mapping[str, float]) -> dict[str, float]:
     return out
 
 
-def first_space(variant: str, ratio_cfg: dict, step1_space: Mapping | None, p_Mu_upper: float | None) -> dict:
+def first_space(variant: str, ratio_cfg: dict, step1_space: Mapping | None, p_Mu_upper: float | None,
+                step1_optimum: Mapping[str, float] | None = None) -> dict:
     """Iteration 0: step 1 from the config; step 2 on step 1's last r_Q space and the decades below p_Mu's bound:
-    r_Mu in [log10(bound/p_T) - 2, log10(bound/p_T)] (the study's [bound/100, bound])."""
+    r_Mu in [log10(bound/p_T) - 2, log10(bound/p_T)] (the study's [bound/100, bound]).
+
+    Step 1 may end confirmed on a space wider than `narrow_to_decades` (its optimum verified before the space had
+    to narrow): with `step1_optimum` given, step 2's r_Q space is that space narrowed around it to that width,
+    as step 1 would have narrowed it (`around`)."""
     if variant == ARM_ONLY:
         return {"r_Q": tuple(float(b) for b in ratio_cfg["r_Q"])}
     if step1_space is None or p_Mu_upper is None:
         raise ValueError(f"{variant}: step 2 of the ratio search needs step 1's last decision and the p_Mu bound")
+    r_Q = tuple(step1_space["r_Q"])
+    if step1_optimum is not None:
+        r_Q = around({"r_Q": r_Q}, step1_optimum, ratio_cfg.get("narrow_to_decades"),
+                     ratio_cfg.get("levels", 5))["r_Q"]
     top = math.log10(p_Mu_upper / ratio_cfg["p_T"])
-    return {"r_Q": tuple(step1_space["r_Q"]), "r_Mu": (top - PMU_SPAN_DECADES, top)}
+    return {"r_Q": r_Q, "r_Mu": (top - PMU_SPAN_DECADES, top)}
+
+
+def around(space: Mapping[str, tuple[float, float]], optimum: Mapping[str, float], width: float | None,
+           levels: int) -> dict[str, tuple[float, float]]:
+    """`space` narrowed around `optimum` as the search narrows it (`narrowed`, the first time on the design's
+    `levels` levels, then on 3) until no factor is wider than `width` decades."""
+    out = {f: tuple(b) for f, b in space.items()}
+    while True:
+        out, narrowing = narrowed(out, optimum, width, levels)
+        if not narrowing:
+            return out
+        levels = 3
+
+
+def confirmation_table(variant: str, space: Mapping[str, tuple[float, float]], at: Mapping[str, float],
+                       p_T: float) -> pd.DataFrame:
+    """The one-point design that confirms an inside optimum (`at`, its log10 ratios) before the space narrows:
+    the columns of `design_table` (point 0, type "confirm", coded in `space`), so the search reuses and
+    records it as any other solved point."""
+    factors = factors_of(variant)
+    row = {"point_id": 0, "run": 1, "type": "confirm"}
+    row.update({doe.coded_name(f): float(doe.actual_to_coded(at[f], *space[f])) for f in factors})
+    row.update({f: float(at[f]) for f in factors})
+    row.update(weights({f: at[f] for f in factors}, p_T))
+    row["replicate_of"] = np.nan
+    return pd.DataFrame([row])
 
 
 def design_table(variant: str, space: Mapping[str, tuple[float, float]], n_center: int, p_T: float,

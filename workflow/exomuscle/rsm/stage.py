@@ -36,6 +36,7 @@ STEP1_VARIANT = "aom"
 RESPONSES = {"aom": ("rmse_traj_mm", "iter")}
 MUSCLE_RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")
 SIMILAR_RSD_PCT = 10.0  # the study: predicted and solved responses are similar below 10 % RSD
+CONFIRM = "confirm"  # the kind of the ratio search's one-point iteration that checks an inside optimum
 SOLVE_COLUMNS = ["status", "success", "iter", "wall_s", "rmse_traj_mm", "rrmse_q_pct", "T", "Q", "Mu", "objective"]
 WEIGHTS = "weights"  # the study's parametrisation
 #: The OCP designs of each parametrisation: <prefix>-it<i>, <prefix>-verify (and the study's rsm-bbd).
@@ -116,6 +117,29 @@ def write_design(space: dict[str, tuple[float, float]], kind: str, n_center: int
     return table
 
 
+def write_confirmation_design(previous: Decision, variant: str, full_csv: str, ocp_csv: str, space_json: str,
+                              origin: dict, ratio_cfg: dict, solved_before: pd.DataFrame | None = None,
+                              reused_csv: str | None = None) -> pd.DataFrame:
+    """The ratio search's confirmation (kind "confirm"): the previous fit's optimum alone, in its space, taken
+    from an earlier solve if one was at the same ratios (as `write_design` does)."""
+    if not previous.confirm_next or previous.optimum is None:
+        raise ValueError(f"{variant} iteration {previous.iteration}: its decision asks for no confirmation")
+    space = dict(previous.space)
+    table = ratio.confirmation_table(variant, space, previous.optimum.actual, ratio_cfg["p_T"])
+    factors = list(ratio.factors_of(variant))
+    taken = ratio.reuse(table, pd.DataFrame() if solved_before is None else solved_before, tuple(factors))
+    table = _with_reused(table, taken, [*factors, "p_T", "p_Q", "p_Mu"])
+    if reused_csv is not None:
+        columns = ["point_id", "from_iteration", "from_point", *SOLVE_COLUMNS]
+        write_table_csv(reused_csv, taken[columns] if len(taken) else pd.DataFrame(columns=columns))
+    write_table_csv(full_csv, table)
+    write_table_csv(ocp_csv, table[to_solve(table)][["point_id", "p_T", "p_Q", "p_Mu"]])
+    Space(variant=variant, kind=CONFIRM, n_center=0, coding="linear", space=space, origin=origin.get("from"),
+          iteration=origin.get("iteration"), parametrisation=ratio.NAME, fixed={"p_T": float(ratio_cfg["p_T"])}
+          ).write(space_json)
+    return table
+
+
 def reused(table: pd.DataFrame) -> pd.Series:
     """The design's runs that take an earlier iteration's solve (`reused_from` set; read back, "" is NaN)."""
     if "reused_from" not in table:
@@ -157,8 +181,9 @@ def first_space(variant: str, rsm_cfg: dict, step1_last: Decision | None, pmu_bo
     """Iteration 0: step 1 from the config; step 2 on the (p_T, p_Q) space of step 1's last iteration (its
     decision.json) and [bound/100, bound] (for the ratio parametrisation: ratio.first_space)."""
     if parametrisation == ratio.NAME:
+        optimum = None if step1_last is None or step1_last.optimum is None else step1_last.optimum.actual
         return ratio.first_space(variant, rsm_cfg["ratio"], None if step1_last is None else step1_last.space,
-                                 None if pmu_bound is None else pmu_bound.p_Mu_upper)
+                                 None if pmu_bound is None else pmu_bound.p_Mu_upper, optimum)
     if variant == STEP1_VARIANT:
         return {f: tuple(rsm_cfg["step1"][f]) for f in ("p_T", "p_Q")}
     if step1_last is None or pmu_bound is None:
@@ -186,10 +211,13 @@ def with_responses(design: pd.DataFrame, solved: pd.DataFrame, taken: pd.DataFra
 
 
 def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dict,
-                       targets: dict[str, float | None] | None = None) -> tuple[dict, dict]:
+                       targets: dict[str, float | None] | None = None,
+                       indifference_pct: dict[str, float | None] | None = None) -> tuple[dict, dict]:
     """Per response: its Desirability (low/high from the config, else the observed range; a target, the ratio
     parametrisation's rsm.ratio.targets, caps low: see surface.Desirability), or the reason it is left out (a
-    response that does not vary carries no information: d would be 1 everywhere)."""
+    response that does not vary carries no information: d would be 1 everywhere). An indifference
+    (rsm.ratio.indifference_pct) is a target relative to the design's best run: best x (1 + pct/100), the
+    larger of the two when both are given."""
     specs, skipped = {}, {}
     for r in responses:
         c = cfg["responses"][r]
@@ -201,6 +229,10 @@ def desirability_specs(table: pd.DataFrame, responses: tuple[str, ...], cfg: dic
         if not high > low:
             raise ValueError(f"rsm.desirability.responses.{r}: high ({high:g}) must exceed low ({low:g})")
         target = (targets or {}).get(r)
+        pct = (indifference_pct or {}).get(r)
+        if pct is not None:
+            band = float(table[r].min()) * (1.0 + pct / 100.0)
+            target = band if target is None else max(float(target), band)
         specs[r] = rsm.Desirability(low=float(low), high=float(high), s=c["shape"], weight=c["weight"],
                                     target=None if target is None else float(target)).resolved(table[r])
     return specs, skipped
@@ -253,13 +285,16 @@ def unfittable(table: pd.DataFrame, factors: list[str]) -> str | None:
 
 
 def fit_design(table: pd.DataFrame, space: dict, variant: str, rsm_cfg: dict, out: Path,
-               scales: dict[str, str] | None = None, targets: dict[str, float | None] | None = None):
+               scales: dict[str, str] | None = None, targets: dict[str, float | None] | None = None,
+               indifference_pct: dict[str, float | None] | None = None):
     """Quadratic fits of the responses that vary (written to out) and their desirability specifications.
     `scales` (the ratio parametrisation's rsm.ratio.scales) models a response on the log10 scale ("log10"), on
     its own ("linear") or on the one its residuals call for ("auto": response_scales); the decisions, with the
     evidence, are written to out/scales.csv and returned as a fourth value (None without `scales`). `targets`
-    (rsm.ratio.targets) are the responses' good-enough values (desirability_specs)."""
-    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"], targets)
+    (rsm.ratio.targets) are the responses' good-enough values, `indifference_pct` (rsm.ratio.indifference_pct)
+    their bands above the best run (desirability_specs)."""
+    specs, skipped = desirability_specs(table, responses_of(variant), rsm_cfg["desirability"], targets,
+                                        indifference_pct)
     if not specs:
         raise ValueError(f"{variant}: no response varies over the design")
     factors = [doe.coded_name(f) for f in space]
@@ -297,7 +332,7 @@ def response_scales(table: pd.DataFrame, factors: list[str], responses: list[str
 
 def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant: str, iteration: int,
                   rsm_cfg: dict, fit_dir: str, decision_json: str, reused_csv: str | None = None,
-                  earlier_spaces: list[dict] | None = None) -> dict:
+                  earlier_spaces: list[dict] | None = None, previous: Decision | None = None) -> dict:
     """Fit, optimise the desirability, apply the update rule; decision.json says what happens next. Returns the
     decision as written (its JSON mapping). The ratio parametrisation also takes its design's reused points
     (`reused_csv`) and the spaces its earlier iterations searched (`earlier_spaces`): a factor the update rule
@@ -306,9 +341,17 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
 
     A failed solve (max_iter, a restoration failure, ...) is excluded from the fit and named in the decision
     (`excluded`: point -> status) and in design_responses.csv. Only when the runs left cannot determine the
-    quadratic does the search stop: no optimum, `final` true and `converged` false."""
+    quadratic does the search stop: no optimum, `final` true and `converged` false.
+
+    An iteration of kind "confirm" (the ratio search's check of the `previous` decision's inside optimum) has
+    nothing to fit: `confirm_iteration`."""
     out = Path(fit_dir)
     space_info = Space.read(space_json)
+    if space_info.kind == CONFIRM:
+        if previous is None or not previous.confirm_next:
+            raise ValueError(f"{space_json}: a confirmation needs the decision that asked for it")
+        return confirm_iteration(design_csv, responses_csv, variant, iteration, rsm_cfg, out, decision_json,
+                                 previous, reused_csv)
     space = dict(space_info.space)
     table, failed = solved_design(design_csv, responses_csv, out, reused_csv)
     fresh = to_solve(table)
@@ -332,7 +375,8 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     by_ratio = space_info.parametrisation == ratio.NAME
     scales = rsm_cfg["ratio"]["scales"] if by_ratio else None
     targets = rsm_cfg["ratio"]["targets"] if by_ratio else None
-    fits, specs, skipped, chosen = fit_design(table, space, variant, rsm_cfg, out, scales, targets)
+    indifference = rsm_cfg["ratio"].get("indifference_pct") if by_ratio else None
+    fits, specs, skipped, chosen = fit_design(table, space, variant, rsm_cfg, out, scales, targets, indifference)
     coding = space_info.coding
     optimum = rsm.optimize_desirability(fits, specs, space, coding=coding)
     weights = ratio.weights(optimum.actual, space_info.fixed["p_T"]) if by_ratio else None
@@ -346,7 +390,7 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                                           shift=ratio.SHIFT_DECADES if by_ratio else None)
     converged = all(tuple(new_space[f]) == tuple(space[f]) for f in space)
     narrowing, recentring, cycled = {}, {}, None
-    if by_ratio:
+    if by_ratio:  # an inside optimum is confirmed before the space narrows: see confirm_next below
         levels = ratio.levels_of(variant, space_info.levels or 3)
         if converged:
             new_space, narrowing = ratio.narrowed(space, optimum.actual, rsm_cfg["ratio"]["narrow_to_decades"],
@@ -373,7 +417,8 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     elif last:
         why = f"max_iterations ({rsm_cfg['max_iterations']}) reached before convergence"
     elif narrowing:
-        why = "the optimum sits inside the space: it narrows around it, next iteration"
+        why = ("the optimum sits inside the space: one solve there checks its prediction before the space "
+               "narrows around it, next iteration")
     elif recentring:
         why = "the update rule goes back to bounds searched already: centred on the optimum instead, next iteration"
     else:
@@ -384,9 +429,43 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
         reason=why + met + excluded_note,
         optimum=Optimum.of(optimum, weights), fit={r: {"r2": f.r2, "r2_adj": f.r2_adj} for r, f in fits.items()},
         lowest_pQ_Q=float((table["p_Q"] * table["Q"]).min()), scales=chosen,
-        excluded={str(p): s for p, s in failed.items()} or None)
+        excluded={str(p): s for p, s in failed.items()} or None,
+        confirm_next=bool(narrowing) and not (last or breaches))
     log.info("%s iteration %d: D = %.3f at %s; %s", variant, iteration, optimum.desirability, optimum.actual,
              decision.reason)
+    return _write_decision(decision_json, decision)
+
+
+def confirm_iteration(design_csv: str, responses_csv: str, variant: str, iteration: int, rsm_cfg: dict,
+                      out: Path, decision_json: str, previous: Decision, reused_csv: str | None = None) -> dict:
+    """The ratio search's confirmation: the previous fit's inside optimum, solved alone, against its prediction.
+    Within 10 % RSD for every predicted response (the study's verification criterion), the search has converged
+    and this solve is its verification; otherwise, or if the solve failed, it goes on in the narrowed space the
+    previous decision planned. The decision repeats the previous fit's space, optimum and fit."""
+    table, failed = solved_design(design_csv, responses_csv, out, reused_csv)
+    point = table.iloc[0]
+    rsd_pct = {} if failed else {r: abs(rsm.rsd(p, float(point[r])))
+                                 for r, p in previous.optimum.predicted.items() if p is not None}
+    verified = not failed and all(v < SIMILAR_RSD_PCT for v in rsd_pct.values())
+    last = iteration + 1 >= rsm_cfg["max_iterations"]
+    shown = ", ".join(f"{r} {v:.2g} %" for r, v in rsd_pct.items())
+    if verified:
+        why = f"the optimum's prediction holds (RSD {shown}): the search has converged"
+    else:
+        why = (f"the confirmation solve did not converge ({next(iter(failed.values()))})" if failed else
+               f"the optimum's prediction misses (RSD {shown}; {SIMILAR_RSD_PCT:g} % allowed)")
+        why += (f"; max_iterations ({rsm_cfg['max_iterations']}) reached before convergence" if last else
+                ": the space narrows around it, next iteration")
+    fresh = to_solve(table)
+    decision = Decision(
+        variant=variant, iteration=iteration, kind=CONFIRM, space=previous.space, n_runs=len(table),
+        n_solved=int(fresh.sum()), solve_wall_s=float(table.loc[fresh, "wall_s"].sum()),
+        final=verified or last, converged=verified, next_space=None if verified or last else previous.next_space,
+        reason=why, reasons=previous.reasons, skipped_responses=previous.skipped_responses,
+        optimum=previous.optimum, fit=previous.fit, lowest_pQ_Q=previous.lowest_pQ_Q, scales=previous.scales,
+        excluded={str(p): s for p, s in failed.items()} or None, n_reused=int(reused(table).sum()),
+        rsd_pct=rsd_pct)
+    log.info("%s iteration %d: confirmation at %s; %s", variant, iteration, previous.optimum.actual, why)
     return _write_decision(decision_json, decision)
 
 
@@ -409,9 +488,17 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
               history_csv: str, verification_out: str, pmu_bound_json: str | None = None,
               parametrisation: str = WEIGHTS) -> dict:
     """final.json (final space, optimum, RSD of the verification), history.csv (one row per iteration) and
-    verification.csv (predicted beside solved, as Tables 4.4 and 4.12). Returns final.json's JSON mapping."""
+    verification.csv (predicted beside solved, as Tables 4.4 and 4.12). Returns final.json's JSON mapping.
+
+    A ratio search that ends on a confirmation (kind "confirm") has solved its optimum already: that solve, in
+    the confirmation's fit/design_responses.csv, is the verification, and `verification_csv` is not given."""
     decisions = [Decision.read(p) for p in decision_jsons]
     last = decisions[-1]
+    confirmed = last.kind == CONFIRM
+    if confirmed:
+        if verification_csv is not None:
+            raise ValueError(f"{decision_jsons[-1]}: a search that ends on a confirmation has its verification")
+        verification_csv = str(Path(decision_jsons[-1]).parent / "fit" / "design_responses.csv")
     rows = []
     for d in decisions:
         row = {"iteration": d.iteration, "kind": d.kind, "n_runs": d.n_runs, "n_solved": d.n_solved,
@@ -427,6 +514,8 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
             row.update({f"{f}_reason": r for f, r in d.reasons.items()})
             if d.scales is not None:
                 row.update({f"{r}_scale": v for r, v in d.scales.items()})
+        if d.rsd_pct is not None:
+            row.update({f"rsd_{r}_pct": v for r, v in d.rsd_pct.items()})
         rows.append(row)
     write_table_csv(history_csv, pd.DataFrame(rows))
     bound = PmuBound.read(pmu_bound_json) if pmu_bound_json else None
@@ -436,7 +525,7 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
         solved = pd.read_csv(verification_csv).iloc[0]
         verification = Verification(status=str(solved["status"]), success=bool(solved["success"]),
                                     wall_s=float(solved["wall_s"]))
-        n_solves += 1
+        n_solves += 0 if confirmed else 1  # a confirmation's solve is counted with its iteration
         if not verification.success:  # its responses are no verification: recorded, not compared
             log.error("%s: the verification solve failed (%s)", variant, verification.status)
         for r, predicted in (last.optimum.predicted.items() if verification.success else ()):
