@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 
 from exomuscle.ga.stage import beside_thesis, choose_optimum
-from exomuscle.weights.stage import COLUMNS, ga_row, study_rows
+from exomuscle.rsm.contracts import Final, Optimum, Verification
+from exomuscle.weights.stage import COLUMNS, ga_row, rsm_row, study_rows
 
 DESIRABILITY = {"responses": {r: {"low": None, "high": None, "shape": 1.0, "weight": 1.0}
                               for r in ("rmse_traj_mm", "iter", "rrmse_q_pct")}}
@@ -57,3 +58,20 @@ def test_comparison_rows_from_a_search_and_the_study(tmp_path):
     thesis = {r["method"]: r for r in study_rows()}
     assert thesis["thesis_rsm"]["iter"] == 100 and thesis["thesis_rsm"]["rsd_iter_pct"] == 7.4
     assert thesis["thesis_ga"]["p_Q"] == 1.9e-4 and thesis["thesis_ga"]["wall_s"] == pytest.approx(8.8 * 86400)
+
+
+def test_a_calibration_row_has_every_response_its_verification_solve_gave(tmp_path):
+    """The arm-only ratio search's iterations are 4 at every run: not fitted, so not in verification.csv, but the
+    solve at the optimum still gave them."""
+    optimum = Optimum(coded={"x_rQ": 0.0}, actual={"r_Q": -7.0}, desirability=1.0, predicted={"rmse_traj_mm": 0.0891},
+                      at_bound={"x_rQ": None}, space_min_desirability=0.5,
+                      weights={"p_T": 1e3, "p_Q": 1e-4, "p_Mu": 0.0})
+    Final(variant="aom", iterations=4, converged=True, reason="holds", final_space={"r_Q": (-7.5, -6.5)},
+          optimum=optimum, lowest_pQ_Q=1e-3, n_solves=8, solve_wall_s=9.5,
+          verification=Verification("Solve_Succeeded", True, 1.2, {"rmse_traj_mm": 0.0893, "iter": 4.0}),
+          rsd_pct={"rmse_traj_mm": 0.15}, parametrisation="ratio").write(tmp_path / "final.json")
+    pd.DataFrame([{"response": "rmse_traj_mm", "predicted": 0.0891, "solved": 0.0893, "rsd_pct": 0.15,
+                   "similar": True}]).to_csv(tmp_path / "verification.csv", index=False)
+    row = rsm_row("rsm_ratio", tmp_path / "final.json", tmp_path / "verification.csv")
+    assert (row["rmse_traj_mm"], row["iter"], row["n_solves"]) == (0.0893, 4.0, 8)
+    assert row["verified"] and row["rsd_iter_pct"] is None and np.isnan(row["p_Mu"])

@@ -4,7 +4,8 @@
 # verification solve.
 # Each parametrisation of rsm.parametrisation runs the whole search under results/rsm/<study>/<parametrisation>/,
 # with OCP designs of its own: "weights", the study's (designs rsm-it<i>, rsm-verify, rsm-bbd), and "ratio", log10
-# of p_Q/p_T and p_Mu/p_T with p_T fixed (beyond the study; designs rsm-ratio-it<i>, rsm-ratio-verify). The rules
+# of p_Q/p_T and p_Mu/p_T with p_T fixed (beyond the study; designs rsm-ratio-it<i>, rsm-ratio-verify; an iteration
+# may be a one-point confirmation of the previous fit's inside optimum, whose solve is then the verification). The rules
 # that write an OCP design or the study's comparison tables exist once per parametrisation (`use rule ... with:`),
 # the others take it as the wildcard {parametrisation}.
 from exomuscle.rsm.stage import factors_of, iteration_points, solved_points
@@ -21,7 +22,8 @@ DESIGNS.register("rsm-bbd", lambda config, variant, design: solved_points("bbd",
                  "rule rsm_bbd_design: a Box-Behnken design on the final space of a step-2 search")
 DESIGNS.register(r"rsm-ratio-it\d+", lambda config, variant, design: rsm_ratio_points(variant, design),
                  "rule rsm_ratio_design: iteration <i> of the variant's search over the weight ratios, its non-centre "
-                 "points and one centre point, less those an earlier iteration solved", pattern=True,
+                 "points and one centre point (or, confirming the previous optimum, that point alone), less those an "
+                 "earlier iteration solved", pattern=True,
                  may_be_empty=True)
 DESIGNS.register("rsm-ratio-verify", lambda config, variant, design: 1,
                  "rule rsm_ratio_verification_design: one point, the optimum of the ratio search's last iteration")

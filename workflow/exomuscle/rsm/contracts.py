@@ -392,19 +392,26 @@ class PmuBound(_Contract):
 # --- final.json ----------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Verification:
-    """The verification solve at the final optimum: its IPOPT status, success and wall time."""
+    """The verification solve at the final optimum: its IPOPT status, success and wall time, and when it
+    succeeded every response it gave (`responses`, also those the fit did not predict: a response that did not
+    vary over the design is still a result at the optimum)."""
     status: str
     success: bool
     wall_s: float
+    responses: dict[str, float | None] | None = None
 
     def to_json(self) -> dict:
-        return {"status": self.status, "success": self.success, "wall_s": self.wall_s}
+        out = {"status": self.status, "success": self.success, "wall_s": self.wall_s}
+        if self.responses is not None:
+            out["responses"] = self.responses
+        return out
 
     @classmethod
     def from_json(cls, data: Any, at: _At) -> Verification:
         d = _object(data, at)
         return cls(status=_get(d, at, "status", _str), success=_get(d, at, "success", _bool),
-                   wall_s=_get(d, at, "wall_s", _number))
+                   wall_s=_get(d, at, "wall_s", _number),
+                   responses=_optional(d, at, "responses", _mapping(_nullable(_number))))
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,12 @@ a shift is one decade, a whole number of level steps; a narrowed space halves ar
 nearest half step (`narrowed`), so every other new level is an old one; and a space the update rule would go
 back to, factor by factor (the optimum on the bound two spaces share, where the study's rule alternates between
 them for ever), is centred on the optimum instead, on an old level (`recentred`).
+
+An optimum inside the space is first confirmed: one solve there (`confirmation_table`, an iteration of kind
+"confirm") is compared with the fit's prediction by the verification's criterion (RSD < 10 % for every
+response). If it holds, the search has converged and that solve is its verification; only if it misses does the
+space narrow. The study verifies once, at the end; confirming first spends one solve where a narrowed design
+would spend five to nine.
 """
 from __future__ import annotations
 

@@ -406,8 +406,10 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
                 converged, new_space = True, dict(space)
     last = iteration + 1 >= rsm_cfg["max_iterations"]
     breaches = _limit_breaches(space, new_space, rsm_cfg["ratio"]["limits"]) if by_ratio else {}
-    met = "".join(f"; {r} meets its target ({specs[r].target:g}) at every run: d = 1 everywhere"
-                  for r in specs if specs[r].met)
+    banded = {r for r, pct in (indifference or {}).items() if pct is not None}
+    met = "".join(f"; {r} meets its target ({specs[r].target:g}"
+                  f"{f', at most {indifference[r]:g} % above the best run' if r in banded else ''}) at every run: "
+                  f"d = 1 everywhere" for r in specs if specs[r].met)
     if cycled:
         why = f"the update rule goes back to bounds searched already and {cycled}: the search has converged"
     elif converged:
@@ -523,8 +525,10 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
     verification, rsd_pct, ver_rows = None, None, []
     if verification_csv and last.optimum:
         solved = pd.read_csv(verification_csv).iloc[0]
-        verification = Verification(status=str(solved["status"]), success=bool(solved["success"]),
-                                    wall_s=float(solved["wall_s"]))
+        success = bool(solved["success"])
+        verification = Verification(status=str(solved["status"]), success=success, wall_s=float(solved["wall_s"]),
+                                    responses={r: float(solved[r]) for r in responses_of(variant)}
+                                    if success else None)
         n_solves += 0 if confirmed else 1  # a confirmation's solve is counted with its iteration
         if not verification.success:  # its responses are no verification: recorded, not compared
             log.error("%s: the verification solve failed (%s)", variant, verification.status)

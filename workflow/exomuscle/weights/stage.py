@@ -43,6 +43,8 @@ def rsm_row(method: str, final_json: str | Path, verification_csv: str | Path) -
         weights["p_Mu"] = np.nan  # the arm-only model has no muscle weight (a design carries it as 0)
     verification = pd.read_csv(verification_csv)
     solved = dict(zip(verification["response"], verification["solved"]))
+    if final.verification is not None and final.verification.responses:  # also those the fit did not predict
+        solved = {**final.verification.responses, **solved}
     spread = dict(zip(verification["response"], verification["rsd_pct"]))
     ok = final.verification is not None and final.verification.success and len(verification) > 0
     verified = bool(ok and all(abs(v) < SIMILAR_RSD_PCT for v in spread.values()))
