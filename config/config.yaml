@@ -105,6 +105,7 @@ rsm:
     scales: {rmse_traj_mm: log10, iter: auto, rrmse_q_pct: log10}
     targets: {rmse_traj_mm: 0.1, iter: null, rrmse_q_pct: 1.0}
     indifference_pct: {rmse_traj_mm: null, iter: 20.0, rrmse_q_pct: null}
+    pmu_search: predicted
     limits: {r_Q: [-12.0, 2.0], r_Mu: [-20.0, 2.0]}
     narrow_to_decades: 1.0
 

@@ -634,6 +634,11 @@ properties:
               rmse_traj_mm: {description: "RMSE_traj (mm) that is tracking enough: 0.1 mm, an order below the study's optimum (0.75 mm) and the markers' accuracy.", type: [number, "null"], exclusiveMinimum: 0, default: 0.1}
               iter: {description: Iterations that are few enough (none by default).,  type: [number, "null"], exclusiveMinimum: 0, default: null}
               rrmse_q_pct: {description: "rRMSE_Q (%) that is close enough to inverse dynamics: 1 %, below the study's 3.5-4.6 % at its optimum.", type: [number, "null"], exclusiveMinimum: 0, default: 1.0}
+          pmu_search:
+            description: How the p_Mu bound before step 2 is searched (the rule and the exponents of step2.pmu_search are the study's) - `predicted` takes from the first solve's Mu the lowest exponent that can reach the threshold (the optimal Mu cannot rise with its weight), solves the one below it as evidence and goes on upward from there, the same bound in fewer solves (3-4 against 5-12, config/README.md); `exhaustive` tries every exponent from the first, as the study's parametrisation does.
+            type: string
+            enum: [predicted, exhaustive]
+            default: predicted
           indifference_pct:
             description: Per response, how far above the design's best run (in percent of that best value) a run is still as desirable as the best (the desirability's low rises to best x (1 + pct/100), as a target does). IPOPT's iteration count moves by a few iterations between neighbouring weights, differences no quadratic follows; judged on the design's own range, they pulled the optimum from bound to bound and cost the searches several iterations (config/README.md). null for none.
             type: object

@@ -210,6 +210,51 @@ def test_pmu_bound_is_the_first_power_of_ten_reaching_the_torque_term(tmp_path):
         stage.search_pmu_bound(StandInOCP(), 1, 1, 2.8e-4, -9, -5, str(tmp_path / "c.csv"), str(tmp_path / "c.json"))
 
 
+class FallingMu(StandInOCP):
+    """Mu falling as p_Mu rises, as the OCP's does: 3e6 up to 1e-10, then a decade down per decade."""
+
+    def solve(self, weights):
+        out = super().solve(weights)
+        out.terms["Mu"] = 3.0e6 * min(1.0, 1e-10 / weights["p_Mu"]) ** 0.5
+        return out
+
+
+def test_the_predicted_pmu_bound_search_finds_the_same_bound_in_fewer_solves(tmp_path):
+    """From Mu at 1e-12, no exponent below ceil(log10(4.8e-3 / 3e6)) = -8 can reach the threshold: the search
+    solves -9 (not reached), then -8, -7, ...: the exhaustive search's bound in 4 solves instead of 6."""
+    exhaustive, predicted = FallingMu(), FallingMu()
+    a = stage.search_pmu_bound(exhaustive, 1e3, 1e-4, 4.8e-3, -12, 3, str(tmp_path / "a.csv"), str(tmp_path / "a.json"))
+    b = stage.search_pmu_bound(predicted, 1e3, 1e-4, 4.8e-3, -12, 3, str(tmp_path / "b.csv"), str(tmp_path / "b.json"),
+                               predicted=True)
+    assert a["p_Mu_upper"] == b["p_Mu_upper"] == pytest.approx(1e-7)
+    assert exhaustive.calls == pytest.approx([10.0 ** e for e in range(-12, -6)])
+    assert predicted.calls == pytest.approx([1e-12, 1e-9, 1e-8, 1e-7]) and b["n_solves"] == 4
+    table = pd.read_csv(tmp_path / "b.csv")
+    assert table["reached"].tolist() == [False, False, False, True]
+    # the first exponent reaching it: at most one solve beyond the first (the rule is unchanged)
+    quick = StandInOCP()
+    c = stage.search_pmu_bound(quick, 1, 1, 2.8e-4, -9, 2, str(tmp_path / "c.csv"), str(tmp_path / "c.json"),
+                               predicted=True)
+    assert c["p_Mu_upper"] == pytest.approx(1e-3) and quick.calls == pytest.approx([1e-9, 1e-4, 1e-3])
+
+
+def test_a_prediction_the_solves_contradict_falls_back_to_every_exponent(tmp_path):
+    """Mu rising with p_Mu (a local optimum could): 1e-6 reaches the threshold below the predicted -5, so every
+    exponent from -11 is solved, and the bound is still the first that reaches it."""
+    class RisingMu(StandInOCP):
+        def solve(self, weights):
+            out = super().solve(weights)
+            out.terms["Mu"] = 1.0e3 if weights["p_Mu"] < 1e-10 else 1.0e7
+            return out
+
+    ocp = RisingMu()
+    out = stage.search_pmu_bound(ocp, 1, 1, 5e-3, -12, 3, str(tmp_path / "r.csv"), str(tmp_path / "r.json"),
+                                 predicted=True)
+    assert ocp.calls == pytest.approx([1e-12, 1e-6, 1e-11, 1e-10, 1e-9])  # -6 = ceil(log10(5e-3 / 1e3)) - 1
+    assert out["p_Mu_upper"] == pytest.approx(1e-9)
+    assert pd.read_csv(tmp_path / "r.csv")["p_Mu"].tolist() == pytest.approx([1e-12, 1e-11, 1e-10, 1e-9, 1e-6])
+
+
 def test_step2_starts_on_step1s_final_space_and_the_bound():
     step1 = SimpleNamespace(space={"p_T": (1e2, 1e4), "p_Q": (1e-6, 1e-4)})  # the step-1 decision's space
     bound = PmuBound(p_T=50.0, p_Q=3e-5, threshold_pQ_Q=4e-4, p_Mu_upper=1e-7, initial_space=(1e-9, 1e-7), n_solves=3)

@@ -347,6 +347,15 @@ def rsm_design_inputs(wildcards, parametrisation):
     return {"step1": rsm_decisions(vocab.ARM_ONLY, parametrisation)[-1], "pmu_bound": f"{search}/pmu_bound.json"}
 
 
+def rsm_pmu_search(wildcards):
+    """The p_Mu bound search's exponents (rsm.step2.pmu_search); the ratio search may predict its start
+    (rsm.ratio.pmu_search), the study's parametrisation tries every exponent (Table 4.6)."""
+    search = dict(config["rsm"]["step2"]["pmu_search"])
+    if wildcards.parametrisation == "ratio":
+        search["predicted"] = config["rsm"]["ratio"]["pmu_search"] == "predicted"
+    return search
+
+
 def rsm_ratio_points(variant, design):
     """Points the ratio search's OCP design rsm-ratio-it<i> solves: its table's rows (written by the
     rsm_ratio_design checkpoint, which leaves out the points earlier iterations solved)."""

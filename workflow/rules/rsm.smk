@@ -200,7 +200,7 @@ rule rsm_pmu_bound:
         bound=f"{RSM}/{{parametrisation}}/{{variant}}/pmu_bound.json",
     params:
         **ocp_build_params(),
-        search=config["rsm"]["step2"]["pmu_search"],
+        search=rsm_pmu_search,
     wildcard_constraints:
         parametrisation=vocab.wildcard(vocab.PARAMETRISATIONS),
         variant=vocab.wildcard(vocab.MUSCLE_VARIANTS),

@@ -21,4 +21,4 @@ inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}
 ocp = build(inputs, snakemake.wildcards.variant, p.solver, p.muscles, p.lab_up_axis, p.gravity)
 w = step1.optimum.ocp_weights
 search_pmu_bound(ocp, w["p_T"], w["p_Q"], step1.lowest_pQ_Q, p.search["first_exponent"],
-                 p.search["last_exponent"], o.table, o.bound)
+                 p.search["last_exponent"], o.table, o.bound, predicted=p.search.get("predicted", False))

@@ -588,15 +588,22 @@ def final_beside_thesis(variant: str, fit_dir: str, design_out: str, coefficient
 
 # --- the p_Mu bound (Table 4.6) ----------------------------------------------------------------------------
 def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_exponent: int, last_exponent: int,
-                     out_csv: str, out_json: str) -> dict:
+                     out_csv: str, out_json: str, predicted: bool = False) -> dict:
     """p_Mu = 10^e, e = first, first + 1, ...: the first e whose p_Mu·Mu reaches in magnitude the lowest p_Q·Q of
     step 1's final design is the upper bound of p_Mu's initial space (the study's rule, which speaks of the
     magnitude: Wen's cost is negative when the muscles work below their co-contraction force; p_T and p_Q at
     step 1's optimum).
-    A failed solve is recorded and the search goes on; no bound found is an error naming the range tried.
-    Returns pmu_bound.json's JSON mapping."""
-    rows, bound = [], None
-    for e in range(first_exponent, last_exponent + 1):
+
+    `predicted` (the ratio parametrisation's rsm.ratio.pmu_search) finds the same bound with fewer solves. The
+    optimal Mu cannot rise as its weight p_Mu rises, so from the first solve's Mu no exponent below
+    e* = ceil(log10(threshold / |Mu|)) can reach the threshold: the search solves e* - 1 (it must not reach it,
+    the evidence that the bound is the first exponent that does) and goes on upward from e*. Should e* - 1 reach
+    it after all (a local optimum, or Wen's sign change), every exponent from first + 1 is solved as without the
+    prediction. A failed solve is recorded and the search goes on; no bound found is an error naming the range
+    tried. Returns pmu_bound.json's JSON mapping."""
+    rows, tried = [], {}
+
+    def attempt(e: int) -> bool:
         p_mu = 10.0 ** e
         sol = ocp.solve({"p_T": p_T, "p_Q": p_Q, "p_Mu": p_mu})
         mu = sol.terms["Mu"]
@@ -604,14 +611,30 @@ def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_expone
         rows.append({"p_Mu": p_mu, "Mu": mu, "p_Mu_Mu": p_mu * mu, "threshold_pQ_Q": threshold,
                      "status": sol.status, "success": sol.success, "iter": sol.iterations,
                      "wall_s": sol.wall_s, "reached": reached})
+        tried[e] = (reached, sol.success, mu)
         log.info("p_Mu 1e%d: p_Mu·Mu = %.3g (threshold %.3g), %s", e, p_mu * mu, threshold, sol.status)
-        if reached:
-            bound = p_mu
-            break
-    write_table_csv(out_csv, pd.DataFrame(rows))
-    if bound is None:
+        return reached
+
+    def first_reached(exponents) -> int | None:
+        return next((e for e in exponents if (tried[e][0] if e in tried else attempt(e))), None)
+
+    found = None if first_exponent > last_exponent else first_reached([first_exponent])
+    start, first = first_exponent + 1, tried.get(first_exponent)
+    if found is None and predicted and first is not None and first[1] and first[2] != 0:
+        mu = first[2]
+        jump = min(max(math.ceil(math.log10(threshold / abs(mu))), first_exponent + 1), last_exponent)
+        if jump - 1 > first_exponent and attempt(jump - 1):
+            log.warning("p_Mu 1e%d reaches the threshold below the predicted 1e%d: every exponent from 1e%d is "
+                        "solved", jump - 1, jump, first_exponent + 1)
+        else:
+            start = jump
+    if found is None:
+        found = first_reached(range(start, last_exponent + 1))
+    write_table_csv(out_csv, pd.DataFrame(rows).sort_values("p_Mu", kind="stable"))  # a fallback solves out of order
+    if found is None:
         raise ValueError(f"no p_Mu in 1e{first_exponent}..1e{last_exponent} reaches |p_Mu·Mu| >= {threshold:.3g}: "
                          "widen rsm.step2.pmu_search")
+    bound = 10.0 ** found
     result = PmuBound(p_T=p_T, p_Q=p_Q, threshold_pQ_Q=threshold, p_Mu_upper=bound,
                       initial_space=(bound / 100.0, bound), n_solves=len(rows))
     result.write(out_json)
