@@ -101,11 +101,7 @@ def write_design(space: dict[str, tuple[float, float]], kind: str, n_center: int
         levels = ratio_cfg.get("levels", 5) if kind == "line" else None
         table = ratio.design_table(variant, factors, n_center, ratio_cfg["p_T"], levels or 5)
         extra = dict(parametrisation=ratio.NAME, fixed={"p_T": float(ratio_cfg["p_T"])}, levels=levels)
-        taken = ratio.reuse(table, pd.DataFrame() if solved_before is None else solved_before, tuple(factors))
-        table = _with_reused(table, taken, [*factors, "p_T", "p_Q", "p_Mu"])
-        if reused_csv is not None:
-            columns = ["point_id", "from_iteration", "from_point", *SOLVE_COLUMNS]
-            write_table_csv(reused_csv, taken[columns] if len(taken) else pd.DataFrame(columns=columns))
+        table = _take_earlier_solves(table, tuple(factors), solved_before, reused_csv)
     else:
         factors = {f: tuple(space[f]) for f in factors_of(variant)}
         fixed = {} if "p_Mu" in factors else {"p_Mu": 0.0}
@@ -126,18 +122,24 @@ def write_confirmation_design(previous: Decision, variant: str, full_csv: str, o
         raise ValueError(f"{variant} iteration {previous.iteration}: its decision asks for no confirmation")
     space = dict(previous.space)
     table = ratio.confirmation_table(variant, space, previous.optimum.actual, ratio_cfg["p_T"])
-    factors = list(ratio.factors_of(variant))
-    taken = ratio.reuse(table, pd.DataFrame() if solved_before is None else solved_before, tuple(factors))
-    table = _with_reused(table, taken, [*factors, "p_T", "p_Q", "p_Mu"])
-    if reused_csv is not None:
-        columns = ["point_id", "from_iteration", "from_point", *SOLVE_COLUMNS]
-        write_table_csv(reused_csv, taken[columns] if len(taken) else pd.DataFrame(columns=columns))
+    table = _take_earlier_solves(table, ratio.factors_of(variant), solved_before, reused_csv)
     write_table_csv(full_csv, table)
     write_table_csv(ocp_csv, table[to_solve(table)][["point_id", "p_T", "p_Q", "p_Mu"]])
     Space(variant=variant, kind=CONFIRM, n_center=0, coding="linear", space=space, origin=origin.get("from"),
           iteration=origin.get("iteration"), parametrisation=ratio.NAME, fixed={"p_T": float(ratio_cfg["p_T"])}
           ).write(space_json)
     return table
+
+
+def _take_earlier_solves(table: pd.DataFrame, factors: tuple[str, ...], solved_before: pd.DataFrame | None,
+                         reused_csv: str | None) -> pd.DataFrame:
+    """A ratio design with the points an earlier iteration solved taken from it (`_with_reused`); their
+    responses written to `reused_csv`."""
+    taken = ratio.reuse(table, pd.DataFrame() if solved_before is None else solved_before, tuple(factors))
+    if reused_csv is not None:
+        columns = ["point_id", "from_iteration", "from_point", *SOLVE_COLUMNS]
+        write_table_csv(reused_csv, taken[columns] if len(taken) else pd.DataFrame(columns=columns))
+    return _with_reused(table, taken, [*factors, "p_T", "p_Q", "p_Mu"])
 
 
 def reused(table: pd.DataFrame) -> pd.Series:
@@ -619,9 +621,9 @@ def search_pmu_bound(ocp, p_T: float, p_Q: float, threshold: float, first_expone
         return next((e for e in exponents if (tried[e][0] if e in tried else attempt(e))), None)
 
     found = None if first_exponent > last_exponent else first_reached([first_exponent])
-    start, first = first_exponent + 1, tried.get(first_exponent)
-    if found is None and predicted and first is not None and first[1] and first[2] != 0:
-        mu = first[2]
+    start = first_exponent + 1
+    _, first_ok, mu = tried.get(first_exponent, (False, False, 0.0))
+    if found is None and predicted and first_ok and mu != 0:
         jump = min(max(math.ceil(math.log10(threshold / abs(mu))), first_exponent + 1), last_exponent)
         if jump - 1 > first_exponent and attempt(jump - 1):
             log.warning("p_Mu 1e%d reaches the threshold below the predicted 1e%d: every exponent from 1e%d is "
