@@ -7,10 +7,14 @@ with each cost (the functional-task stage's solve, exomuscle.tasks.stage.solve_t
 - `study`: the study's weights (Table 4.13, config ocp.study_weights);
 - `calibration`: the calibration's optimum (results/rsm/<study>/optimal_weights.csv), the stage's default;
 - `calibration p_dF 0`: the same without the force-rate term (is the smoothing the cause? it is not);
-- `calibration p_Q/10`, `calibration p_Q/100`: a cheaper residual torque.
-Per solve: status, iterations, RMSE_traj, rRMSE_Q, the antagonists' share of the elbow moment, the share of the
-shoulder's flexion torque (inverse dynamics, RMS) the muscles carry (tasks.metrics), and BIClong's and TRIlat's
-RMS force.
+- `calibration p_Q/10`, `calibration p_Q/100`: a cheaper torque term;
+- `study optimal_force`, `calibration optimal_force`: the same weights with the generalised forces priced by their
+  role (ocp.generalised_forces pricing optimal_force: a weak elbow reserve, residuals elsewhere, at the config's
+  optimal torques) instead of Eq. 4.5.
+Per solve: status, iterations, RMSE_traj, rRMSE_Q, the sharing responses (muscles.sharing: the antagonists' share
+of the elbow moment, the muscles' share of the residual coordinates' torque, the reserve's peak share, the peak
+activation), the share of the shoulder's flexion torque (inverse dynamics, RMS) the muscles carry (tasks.metrics),
+and BIClong's and TRIlat's RMS force.
 
     .venv/bin/python benchmarks/cocontraction_weights.py [--tasks efe es zc ar] [--costs cr fo wen]
         [--configfile PATH] [--results DIR] [--json PATH]
@@ -37,6 +41,7 @@ import yaml  # noqa: E402
 from exomuscle.core.config import load_config  # noqa: E402
 from exomuscle.core.layout import task_inputs  # noqa: E402
 from exomuscle.core.resources import REPO_ROOT  # noqa: E402
+from exomuscle.muscles import sharing  # noqa: E402
 from exomuscle.tasks.stage import solve_task  # noqa: E402
 
 ROWS: list[dict] = []
@@ -51,12 +56,19 @@ def calibrated_weights(results: Path, study: str, cost: str) -> dict[str, float]
     return {k: float(row[k].iloc[0]) for k in ("p_T", "p_Q", "p_Mu")}
 
 
-def cases(config: dict, results: Path, cost: str) -> dict[str, dict[str, float]]:
+STUDY_PRICING = {"pricing": "study"}
+ROLE_PRICING = {"pricing": "optimal_force"}
+
+
+def cases(config: dict, results: Path, cost: str) -> dict[str, tuple[dict[str, float], dict]]:
+    """name -> (weights, the generalised forces' pricing over the config's ocp.generalised_forces)."""
     study = {k: float(v) for k, v in config["ocp"]["study_weights"][f"amm-{cost}"].items()}
     cal = calibrated_weights(results, config["study"], cost)
-    return {"study": study, "calibration": cal, "calibration p_dF 0": {**cal, "p_dF": 0.0},
-            "calibration p_Q/10": {**cal, "p_Q": cal["p_Q"] / 10},
-            "calibration p_Q/100": {**cal, "p_Q": cal["p_Q"] / 100}}
+    return {"study": (study, STUDY_PRICING), "calibration": (cal, STUDY_PRICING),
+            "calibration p_dF 0": ({**cal, "p_dF": 0.0}, STUDY_PRICING),
+            "calibration p_Q/10": ({**cal, "p_Q": cal["p_Q"] / 10}, STUDY_PRICING),
+            "calibration p_Q/100": ({**cal, "p_Q": cal["p_Q"] / 100}, STUDY_PRICING),
+            "study optimal_force": (study, ROLE_PRICING), "calibration optimal_force": (cal, ROLE_PRICING)}
 
 
 def rms(x) -> float:
@@ -78,26 +90,29 @@ def main(argv=None):
     solver = {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
     with record.console(args.json), tempfile.TemporaryDirectory() as tmp:
         print(f"{'task':4s} {'cost':4s} {'weights':20s} {'status':22s} {'iter':>5s} {'RMSE mm':>8s} "
-              f"{'rRMSE_Q %':>9s} {'antag %':>8s} {'shoulder %':>10s} {'BIClong N':>9s} {'TRIlat N':>9s}")
+              f"{'rRMSE_Q %':>9s} {'antag %':>8s} {'resid %':>8s} {'reserve %':>9s} {'peak act':>8s} "
+              f"{'shoulder %':>10s} {'BIClong N':>9s} {'TRIlat N':>9s}")
         for task in args.tasks:
             inputs = {k: str(v) for k, v in task_inputs(config, config["study"], task, root=results).items()}
             for cost in args.costs:
-                for name, weights in cases(config, results, cost).items():
+                for name, (weights, pricing) in cases(config, results, cost).items():
                     out = Path(tmp) / f"{task}_{cost}_{len(ROWS)}"
-                    rec = solve_task(inputs, task, f"amm-{cost}", solver, config["muscles"],
+                    priced = {**solver, "generalised_forces": {**solver["generalised_forces"], **pricing}}
+                    rec = solve_task(inputs, task, f"amm-{cost}", priced, config["muscles"],
                                      config["recordings"]["lab_up_axis"], config["dynamics"]["gravity_m_s2"],
                                      weights, name, str(out))
                     forces = pd.read_csv(out / "controls.csv")
                     co = rec["cocontraction"]
-                    row = {"task": task, "cost": cost, "weights": name, **weights, "status": rec["status"],
-                           "iter": rec["iter"], "rmse_traj_mm": rec["rmse_traj_mm"], "rrmse_q_pct": rec["rrmse_q_pct"],
-                           "antagonist_share_pct": co["antagonist_share_pct"],
+                    row = {"task": task, "cost": cost, "weights": name, **weights, **pricing,
+                           "status": rec["status"], "iter": rec["iter"], "rmse_traj_mm": rec["rmse_traj_mm"],
+                           "rrmse_q_pct": rec["rrmse_q_pct"], **{r: rec[r] for r in sharing.RESPONSES},
                            "shoulder_flexion_by_muscles_pct": co["shoulder_flexion_by_muscles_pct"],
                            "biclong_rms_n": rms(forces["BIClong"]), "trilat_rms_n": rms(forces["TRIlat"])}
                     ROWS.append(row)
                     print(f"{task:4s} {cost:4s} {name:20s} {rec['status'][:22]:22s} {rec['iter']:5d} "
                           f"{row['rmse_traj_mm']:8.3f} {row['rrmse_q_pct']:9.2f} {row['antagonist_share_pct']:8.2f} "
-                          f"{row['shoulder_flexion_by_muscles_pct']:10.1f} {row['biclong_rms_n']:9.1f} "
+                          f"{row['residual_muscle_share_pct']:8.1f} {row['reserve_peak_share_pct']:9.2f} "
+                          f"{row['peak_activation']:8.2f} {row['shoulder_flexion_by_muscles_pct']:10.1f} {row['biclong_rms_n']:9.1f} "
                           f"{row['trilat_rms_n']:9.1f}", flush=True)
     record.write(args.json, "cocontraction_weights", ROWS)
 

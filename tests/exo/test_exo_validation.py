@@ -127,16 +127,19 @@ def test_crowninshields_forces_fall_toward_zero_as_the_motor_weight_falls(study,
     assert max(spurious) < 1e-6
 
 
-def _solve_folder(path, net, rrms, extra=None):
+def _solve_folder(path, biceps, triceps, rrms, extra=None):
+    """A solve's folder: BIClong's and TRIlat's elbow moments (the other muscles' zero), rrms for every muscle."""
     import json
 
-    path.mkdir(parents=True)
-    pd.DataFrame({"time": np.arange(len(net)) * 0.1, "net": net}).to_csv(path / "elbow_moments.csv", index=False)
     from exomuscle.muscles.definition import MUSCLES
 
+    path.mkdir(parents=True)
+    moments = pd.DataFrame({"time": np.arange(len(biceps)) * 0.1, **{m: 0.0 for m in MUSCLES}})
+    moments["BIClong"], moments["TRIlat"] = biceps, triceps
+    moments["net"] = moments[list(MUSCLES)].sum(axis=1)
+    moments.to_csv(path / "elbow_moments.csv", index=False)
     stats = {"status": "Solve_Succeeded", "success": True, "iter": 12, "wall_s": 1.0, "rmse_traj_mm": 0.1,
-             "rrmse_q_pct": 2.0, "rrms_fm_pct": {m: rrms for m in MUSCLES},
-             "cocontraction": {"antagonist_share_pct": 0.0}, **(extra or {})}
+             "rrmse_q_pct": 2.0, "rrms_fm_pct": {m: rrms for m in MUSCLES}, **(extra or {})}
     (path / "stats.json").write_text(json.dumps(stats))
     return str(path)
 
@@ -149,8 +152,8 @@ def test_the_validation_table_puts_the_study_beside_hand_computed_rows(tmp_path)
     device = {"elbow_motor_torque_rms_nm": 1.5, "spurious_torque_rms_nm": 0.0,
               "brace_force_rms_n": {"forearm_brace": 12.0, "upper_arm_brace": 20.0},
               "brace_moment_rms_nm": {"forearm_brace": 0.5, "upper_arm_brace": 1.0}}
-    solve = _solve_folder(tmp_path / "with", [0.3, -0.4], 4.0, device)      # RMS sqrt(0.125)
-    reference = _solve_folder(tmp_path / "without", [2.0, -2.0], 1.0)       # RMS 2
+    solve = _solve_folder(tmp_path / "with", [0.5, 0.0], [-0.2, -0.4], 4.0, device)  # net 0.3, -0.4: RMS sqrt(0.125)
+    reference = _solve_folder(tmp_path / "without", [2.0, 0.0], [0.0, -2.0], 1.0)     # net 2, -2: RMS 2
     id_csv = tmp_path / "id.csv"
     pd.DataFrame({"time": [0.0, 0.1], "elbow_flexion_without_nm": [2.0, 2.0],
                   "elbow_flexion_with_nm": [2.4, 2.4]}).to_csv(id_csv, index=False)
@@ -167,4 +170,7 @@ def test_the_validation_table_puts_the_study_beside_hand_computed_rows(tmp_path)
     assert row["rrms_fm_BIClong_with_pct"] == 4.0 and row["rrms_fm_BIClong_without_pct"] == 1.0
     assert row["sum_rrms_fm_with_pct"] == pytest.approx(28.0)
     assert row["forearm_brace_force_rms_n"] == 12.0
+    # the antagonists: TRIlat's 0.2 against a net 0.3 at the first instant, of 0.7 + 0.4 absolute (trapezoid)
+    assert row["antagonist_share_with_pct"] == pytest.approx(100 * 0.2 / 1.1)
+    assert row["antagonist_share_without_pct"] == 0.0
     assert pd.read_csv(tmp_path / "validation.csv").shape == table.shape

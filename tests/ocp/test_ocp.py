@@ -80,8 +80,7 @@ def test_crowninshield_forces_match_a_static_optimisation(amm_euler):
     q, v, a = points["q"][:, k], points["qd"][:, k], points["qdd"][:, k]
     tau = np.asarray(arm.sym.inverse_dynamics(q, v, a, ocp.sample["gravity"][k])).ravel()
     D = np.asarray(arm.geometry.moment_arms(q))  # (7, 12)
-    beta = np.ones(arm.n)
-    beta[arm.elbow] = arm.settings.beta_elbow
+    beta = arm.prices
     p_Q, p_Mu = sol.weights["p_Q"], sol.weights["p_Mu"]
     scale = arm.fmax
 
@@ -120,7 +119,7 @@ def test_objective_terms_on_a_hand_computed_trajectory(model, efe_data):
     T, Q, Mu = terms["T"], terms["Q"], terms["Mu"]
     duration = ocp.grid.t_nodes[-1] - ocp.grid.t_nodes[0]
     assert T == pytest.approx(delta**2 * duration, rel=1e-9)
-    assert Q == pytest.approx(arm.settings.beta_elbow * c**2 * duration, rel=1e-12)
+    assert Q == pytest.approx(arm.settings.pricing.beta_elbow * c**2 * duration, rel=1e-12)
     assert Mu == pytest.approx(len(MUSCLES) * 0.125**2 * duration, rel=1e-12)
 
 

@@ -111,8 +111,8 @@ def test_weights_from_the_study_and_from_the_calibration(tmp_path):
 # --- the tables ----------------------------------------------------------------------------------------------------
 def fake_stats(rrms: dict[str, float], status="Solve_Succeeded", share=None):
     return {"status": status, "success": status == "Solve_Succeeded", "rmse_traj_mm": 0.5, "iter": 20,
-            "rrmse_q_pct": 4.0, "wall_s": 1.0, "rrms_fm_pct": rrms,
-            **({"cocontraction": {"antagonist_share_pct": share}} if share is not None else {})}
+            "rrmse_q_pct": 4.0, "wall_s": 1.0, "rrms_fm_pct": rrms, "peak_activation": 0.3,
+            **({"antagonist_share_pct": share} if share is not None else {})}
 
 
 def test_tables_beside_the_study_and_its_comparisons(tmp_path):
@@ -127,7 +127,10 @@ def test_tables_beside_the_study_and_its_comparisons(tmp_path):
         p.write_text(json.dumps({"task": task, "weights": {}, "objective": {}, "n_intervals": 8, **s}))
         paths[(task, variant)] = str(p)
     out = {k: str(tmp_path / f"{k}.csv") for k in ("long", "wide", "extremes")}
-    long = summary.write_summary(paths, "demo", out["long"], out["wide"], out["extremes"], str(tmp_path / "c.md"))
+    checks = {"antagonist_share_pct": {"max": 5.0, "costs": ["cr"]}, "peak_activation": {"max": 0.6},
+              "reserve_peak_share_pct": {"max": 10.0, "tasks": ["es"]}}
+    long = summary.write_summary(paths, "demo", out["long"], out["wide"], out["extremes"], str(tmp_path / "c.md"),
+                                 str(tmp_path / "checks.csv"), checks)
     assert list(long.columns) == summary.LONG_COLUMNS
     row = long[(long["cost"] == "cr") & (long["quantity"] == "rrms_fm_pct") & (long["muscle"] == "BRD")].iloc[0]
     assert row["value"] == 1.0 and row["study_value"] == 3.9                   # Table 4.14
@@ -142,6 +145,29 @@ def test_tables_beside_the_study_and_its_comparisons(tmp_path):
     assert wide.loc[("amm", "fo"), "wall_s"] == 1.0 and "wall_s" not in set(long["quantity"])
     text = (tmp_path / "c.md").read_text()
     assert "Crowninshield 0.0 %, Forster 12.5 %" in text and "lowest rRMS_FM with" in text
+    # the antagonist check is Crowninshield's, the reserve check ES's: E.FE's two muscle solves get three checks,
+    # and the arm-only solve none (it has no muscles to judge)
+    judged = pd.read_csv(tmp_path / "checks.csv")
+    assert sorted(zip(judged["cost"], judged["check"])) == [
+        ("cr", "antagonist_share_pct <= 5"), ("cr", "peak_activation <= 0.6"), ("fo", "peak_activation <= 0.6")]
+    assert judged["passed"].all()
+    assert "Plausibility (3 checks of 2 solves, config `plausibility`): every solve passes every check." in text
+
+
+def test_a_solve_that_fails_a_check_is_named_with_the_check(tmp_path):
+    stats = {("es", "amm-cr"): {**fake_stats({m: 1.0 for m in MUSCLES}, share=45.2), "peak_activation": 1.0},
+             ("es", "amm-wen"): fake_stats({m: 1.0 for m in MUSCLES})}
+    checks = summary.checks_table(stats, [summary.plausibility.Check("antagonist_share_pct", 5.0, ("cr",)),
+                                          summary.plausibility.Check("peak_activation", 0.6),
+                                          summary.plausibility.Check("reserve_peak_share_pct", 10.0)])
+    failed = checks[~checks["passed"]]
+    # a response the solve lacks (no reserve share here) fails its check: nothing unmeasured passes
+    assert sorted(zip(failed["cost"], failed["check"])) == [
+        ("cr", "antagonist_share_pct <= 5"), ("cr", "peak_activation <= 0.6"), ("cr", "reserve_peak_share_pct <= 10"),
+        ("wen", "reserve_peak_share_pct <= 10")]
+    lines = "\n".join(summary.check_statements(checks))
+    assert "- es Crowninshield: antagonist_share_pct <= 5 fails (45.2)" in lines
+    assert "- es Wen: reserve_peak_share_pct <= 10 fails (missing)" in lines
 
 
 def test_a_failed_solve_is_flagged_in_the_tables(tmp_path):
@@ -162,9 +188,11 @@ def test_a_crowninshield_solve_writes_its_files_and_has_no_cocontraction(task_fi
     for name in ("stats.json", "states.csv", "controls.csv", "states.sto", "controls.sto", "elbow_moments.csv",
                  "motion.mot", "muscle_forces.sto"):
         assert (tmp_path / name).exists(), name
-    co = json.loads((tmp_path / "stats.json").read_text())["cocontraction"]
+    stats = json.loads((tmp_path / "stats.json").read_text())
     # Crowninshield's cost pays for every newton and nothing asks for an opposing one
-    assert co["antagonist_share_pct"] < 0.5
+    assert stats["antagonist_share_pct"] < 0.5
+    assert stats["generalised_forces"]["elbow_flexion"] == {"role": "reserve", "optimal_force_nm": 1000**-0.5}
+    assert stats["generalised_forces"]["shoulder_flexion"] == {"role": "residual", "optimal_force_nm": 1.0}
     m = pd.read_csv(tmp_path / "elbow_moments.csv")
     tau = pd.read_csv(task_files["torques"])
     # the muscles carry the inverse-dynamics elbow torque (rRMSE_Q of a few %), at the collocation points
@@ -176,18 +204,25 @@ def test_crowninshields_cocontraction_where_the_shoulder_residual_is_dear_is_sho
     """At the default study's calibrated weights (p_Q/p_Mu 52 times the study's) the residual shoulder torque costs
     more than muscle force: BIClong carries much of the shoulder's flexion torque and the triceps cancel its elbow
     moment. The force-rate weight follows p_Mu there (an absolute one was once blamed; it is not the cause:
-    without it the share is the same), and with a cheaper residual the co-contraction goes."""
+    without it the share is the same). Pricing the residuals ten times weaker in optimal torque (a hundredth of the
+    price) takes the co-contraction away, as p_Q/100 does, while the elbow's reserve keeps its price."""
     calibrated = {"p_T": 58.42, "p_Q": 4.456e-5, "p_Mu": 5.05e-10}
-    co = {}
-    for name, weights in {"calibrated": calibrated, "no_rate": {**calibrated, "p_dF": 0.0},
-                          "cheap_residual": {**calibrated, "p_Q": calibrated["p_Q"] / 100}}.items():
-        rec = solve_task(task_files, "efe", "amm-cr", SOLVER, MUSCLES_CFG, "y", 9.81, weights, "the test's",
-                         str(tmp_path / name))
-        assert rec["success"], (name, rec["status"])
-        co[name] = rec["cocontraction"]
-        if name == "calibrated":
-            assert rec["weights"]["p_dF"] == pytest.approx(1e-3 * calibrated["p_Mu"] / 8.9e-9, rel=1e-12)
-    assert co["calibrated"]["antagonist_share_pct"] > 10
-    assert co["no_rate"]["antagonist_share_pct"] == pytest.approx(co["calibrated"]["antagonist_share_pct"], abs=5)
-    assert co["cheap_residual"]["antagonist_share_pct"] < 2
-    assert co["calibrated"]["shoulder_flexion_by_muscles_pct"] > 2 * co["cheap_residual"]["shoulder_flexion_by_muscles_pct"]
+    cheap = {**SOLVER, "generalised_forces": {"pricing": "optimal_force", "reserves": ["elbow_flexion"],
+                                              "optimal_force_nm": {"reserve": 1000**-0.5, "residual": 10.0}}}
+    rec = {}
+    for name, weights, solver in (("calibrated", calibrated, SOLVER), ("no_rate", {**calibrated, "p_dF": 0.0}, SOLVER),
+                                  ("cheap_p_Q", {**calibrated, "p_Q": calibrated["p_Q"] / 100}, SOLVER),
+                                  ("weak_residuals", calibrated, cheap)):
+        rec[name] = solve_task(task_files, "efe", "amm-cr", solver, MUSCLES_CFG, "y", 9.81, weights, "the test's",
+                               str(tmp_path / name))
+        assert rec[name]["success"], (name, rec[name]["status"])
+    assert rec["calibrated"]["weights"]["p_dF"] == pytest.approx(1e-3 * calibrated["p_Mu"] / 8.9e-9, rel=1e-12)
+    share = {name: r["antagonist_share_pct"] for name, r in rec.items()}
+    assert share["calibrated"] > 10
+    assert share["no_rate"] == pytest.approx(share["calibrated"], abs=5)
+    assert share["cheap_p_Q"] < 2 and share["weak_residuals"] < 2
+    shoulder = {name: r["cocontraction"]["shoulder_flexion_by_muscles_pct"] for name, r in rec.items()}
+    assert shoulder["calibrated"] > 2 * shoulder["cheap_p_Q"]
+    assert rec["calibrated"]["residual_muscle_share_pct"] > 2 * rec["weak_residuals"]["residual_muscle_share_pct"]
+    # the reserve keeps its price: the muscles still carry the elbow, where p_Q/100 lets the reserve take more
+    assert rec["weak_residuals"]["reserve_peak_share_pct"] < rec["cheap_p_Q"]["reserve_peak_share_pct"]

@@ -41,9 +41,11 @@ rule tasks_summary:
         wide=f"{TASKS_DIR}/summary_wide.csv",
         extremes=f"{TASKS_DIR}/extremes.csv",
         comparisons=f"{TASKS_DIR}/comparisons.md",
+        checks=f"{TASKS_DIR}/checks.csv",
     params:
         solved=lambda w: [[t, v] for t in TASKS for v in forces_variants()],
         study=STUDY,
+        plausibility=config["plausibility"],
     log:
         f"logs/{STUDY}/tasks/summary.log",
     benchmark:

@@ -8,4 +8,4 @@ from exomuscle.tasks.summary import write_summary  # noqa: E402
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params
 stats = {(task, variant): str(Path(folder) / "stats.json") for (task, variant), folder in zip(p.solved, i.solves)}
-write_summary(stats, p.study, o.summary, o.wide, o.extremes, o.comparisons)
+write_summary(stats, p.study, o.summary, o.wide, o.extremes, o.comparisons, o.checks, p.plausibility)

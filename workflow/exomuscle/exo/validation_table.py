@@ -12,6 +12,7 @@ from exomuscle.core.io import write_table_csv
 from exomuscle.core.resources import resource
 from exomuscle.exo.validation import ELBOW, rms, user_torque_ratio_pct
 from exomuscle.muscles.definition import MUSCLES
+from exomuscle.tasks.metrics import antagonist_share_pct
 
 THESIS = resource("thesis", "thesis_table_5_2_5_3.csv")
 THESIS_COLUMNS = ("rms_qh_elbow_without_nm", "rms_qh_elbow_with_nm", "variation_pct", "c_pct")
@@ -32,8 +33,9 @@ def device_effect(solve: str, reference: str) -> dict:
     """What the device does to the muscles in one (task, cost): a solve's folder with the device against the
     functional-task solve's without it. The validation table and the misalignment sweep both tabulate these."""
     s, r = _stats(solve), _stats(reference)
-    m_with = pd.read_csv(Path(solve) / "elbow_moments.csv")["net"]
-    m_without = pd.read_csv(Path(reference) / "elbow_moments.csv")["net"]
+    moments_with = pd.read_csv(Path(solve) / "elbow_moments.csv")
+    moments_without = pd.read_csv(Path(reference) / "elbow_moments.csv")
+    m_with, m_without = moments_with["net"], moments_without["net"]
     row = {"status": s["status"], "success": s["success"], "iter": s["iter"], "wall_s": s["wall_s"],
            "reference_status": r["status"], "reference_success": r["success"],
            "rms_qm_elbow_without_nm": rms(m_without), "rms_qm_elbow_with_nm": rms(m_with),
@@ -41,8 +43,9 @@ def device_effect(solve: str, reference: str) -> dict:
            "elbow_motor_torque_rms_nm": s["elbow_motor_torque_rms_nm"],
            "spurious_torque_rms_nm": s["spurious_torque_rms_nm"],
            "rmse_traj_mm": s["rmse_traj_mm"], "rrmse_q_pct": s["rrmse_q_pct"],
-           "antagonist_share_without_pct": r["cocontraction"]["antagonist_share_pct"],
-           "antagonist_share_with_pct": s["cocontraction"]["antagonist_share_pct"]}
+           # both from the elbow moments each solve wrote, measured alike
+           "antagonist_share_without_pct": antagonist_share_pct(moments_without),
+           "antagonist_share_with_pct": antagonist_share_pct(moments_with)}
     for m in MUSCLES:
         row[f"rrms_fm_{m}_without_pct"] = r["rrms_fm_pct"][m]
         row[f"rrms_fm_{m}_with_pct"] = s["rrms_fm_pct"][m]

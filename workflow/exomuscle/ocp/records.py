@@ -5,7 +5,7 @@
 - stats.json: one solve (ocp.results.write_solve is its only writer); `read_stats` checks what later jobs read.
 - responses.csv: one row per solved point (`response_row` makes one from stats, `write_responses` writes
   the table, `read_responses` reads it): the weights, the solver's status, iterations and time, the study's
-  responses and each objective term. A term or response the problem lacks (the arm-only model has no muscle
+  responses, how the muscles share the joints' torque (muscles.sharing) and each objective term. A term or response the problem lacks (the arm-only model has no muscle
   term and no rRMSE_Q) is left empty, never 0.
 """
 from __future__ import annotations
@@ -18,10 +18,11 @@ import pandas as pd
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.vocabulary import TERM_WEIGHTS, WEIGHTS
+from exomuscle.muscles import sharing
 
 DESIGN_COLUMNS = ["point_id", *WEIGHTS]
 SOLVER_COLUMNS = ["status", "success", "iter", "wall_s"]
-RESPONSES = ["rmse_traj_mm", "rrmse_q_pct"]
+RESPONSES = ["rmse_traj_mm", "rrmse_q_pct", *sharing.RESPONSES]
 STATS_KEYS = ("status", "success", "iter", "wall_s", "weights", "objective")
 
 

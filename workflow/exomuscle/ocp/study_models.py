@@ -5,9 +5,11 @@ arm-and-muscles model (AMM) with one muscle cost.
   must equal the applied torques at every collocation point, which avoids factorising the mass matrix inside the
   NLP; a prototype measured it several times faster than the explicit M⁻¹ form, for the same solution), the
   tracking term T = ∫ |q − q_id|², and the arm's inverse dynamics as the generalised force the motion requires;
-- `joint_torques`: the residual actuators Q_H, their term Q = ∫ Σ β Q_H² (β = `beta_elbow` on the elbow when
-  muscles are present, 1 elsewhere, or `torque_weights`' value on the coordinates it names), applied to every
-  coordinate;
+- `joint_torques`: a generalised force Q_H on every coordinate, a reserve or a residual, and its term
+  Q = ∫ Σ (Q_H/τ_opt)² (ocp.pricing: Eq. 4.5's β = 1/τ_opt², or an optimal torque per role; `torque_weights`
+  overrides β on the coordinates it names); its responses, and the muscles' with it, say how the joints' torque
+  is shared (muscles.sharing: the elbow's antagonist share, the muscles' share of each residual coordinate they
+  cross, each reserve's peak share, the peak activation);
 - `muscles` (AMM): the seven forces F_M in [0, F_max], the muscle term Mu = ∫ Ω(F) with Ω Crowninshield's,
   Forster's or Wen's cost (ocp.costs), applied through the moment arms as D(q)ᵀ F; and the force-rate term
   dF ≈ ∫ Σ (Ḟ/F_max)² dt over neighbouring control samples (parts.RateTerm), weighted by p_dF, a setting rather
@@ -31,6 +33,7 @@ from exomuscle.muscles.definition import MUSCLES, load_parameters
 from exomuscle.muscles.geometry import MuscleGeometry
 from exomuscle.ocp.costs import muscle_cost, wen_convex_hessian
 from exomuscle.ocp.engine import OCP, Solution, Transcription
+from exomuscle.muscles import sharing
 from exomuscle.ocp.parts import (
     APPLIED,
     REQUIRED,
@@ -44,6 +47,7 @@ from exomuscle.ocp.parts import (
     StateBlock,
     Term,
 )
+from exomuscle.ocp.pricing import RESERVE, Pricing
 from exomuscle.ocp.roughness import roughness
 from exomuscle.ocp.task_data import TaskData
 
@@ -75,7 +79,7 @@ class OCPSettings(Transcription):
 
     model: str = "amm"
     cost: str = "cr"
-    beta_elbow: float = 1000.0
+    pricing: Pricing = field(default_factory=Pricing)  # what each Q_H stands for and its optimal torque
     wen_epsilon: float = 1e6  # (N/m²)³: the cube root is smoothed where the net stress is below 1e2 N/m²
     wen_torque: str = "inverse_dynamics"  # or "control": x_s from the residual elbow torque Q_H,E
     wen_hessian: str = "convex"  # IPOPT's Newton model of Wen's term: convexified (costs.wen_convex_hessian) or exact
@@ -131,6 +135,36 @@ class StudyModel:
         self.pcsa = np.array([params[m].pcsa for m in MUSCLES]) * 1e-4  # cm² -> m²
         self.geometry = MuscleGeometry(self.sym, settings.muscle_variant, settings.conditional_switch_deg)
         self._wrist = self.sym.point_function("radius", model.joint("radiocarpal").location, "wrist")
+        self.roles = settings.pricing.roles(self.names, self.muscles)
+        self.prices = self._prices()
+        if self.muscles:
+            self._check_reserves(model)
+
+    def _prices(self) -> np.ndarray:
+        """β of each Q_H in Q = ∫ Σ β Q_H²: 1/τ_opt² from the pricing, or `torque_weights`' β where it names one."""
+        beta = 1.0 / self.settings.pricing.optimal_forces(self.names, self.muscles) ** 2
+        unknown = sorted(set(self.settings.torque_weights) - set(self.names))
+        if unknown:
+            raise KeyError(f"torque_weights: {unknown} are not coordinates of the model ({', '.join(self.names)})")
+        for name, weight in self.settings.torque_weights.items():
+            beta[self.names.index(name)] = float(weight)
+        return beta
+
+    @property
+    def generalised_forces(self) -> dict[str, dict]:
+        """{coordinate: {role, optimal_force_nm}} of the solves' Q_H, as stats.json records them (τ_opt = 1/√β;
+        None for a Q_H left free, β = 0)."""
+        return {n: {"role": r, "optimal_force_nm": float(b ** -0.5) if b > 0 else None}
+                for n, r, b in zip(self.names, self.roles, self.prices)}
+
+    def _check_reserves(self, model: Model) -> None:
+        """A reserve stands beside muscles: a coordinate that no muscle crosses can only have a residual."""
+        arms = np.asarray(self.geometry.moment_arms(model.neutral)).reshape(len(MUSCLES), self.n)
+        idle = [n for n, r, crossed in zip(self.names, self.roles, np.any(np.abs(arms) > 1e-9, axis=0))
+                if r == RESERVE and not crossed]
+        if idle:
+            raise ValueError(f"ocp.generalised_forces.reserves: no muscle of the model crosses {idle}; their "
+                             "generalised forces are residuals")
 
     def problem(self) -> Problem:
         s = self.settings
@@ -139,7 +173,8 @@ class StudyModel:
         return Problem(name=s.model, coordinates=tuple(self.names), parts=tuple(parts),
                        ipopt=COST_IPOPT.get(cost, {}), optimise=COMPILE_LEVELS[s.model],
                        info={"model": s.model, "cost": cost,
-                             "muscle_variant": s.muscle_variant if self.muscles else None},
+                             "muscle_variant": s.muscle_variant if self.muscles else None,
+                             "pricing": s.pricing.pricing, "generalised_forces": self.generalised_forces},
                        context=self)
 
     # --- the parts --------------------------------------------------------------------------------------
@@ -158,14 +193,7 @@ class StudyModel:
 
     def joint_torque_part(self) -> Part:
         names, bound = tuple(self.names), self.settings.torque_bound
-        beta = np.ones(self.n)
-        if self.muscles:
-            beta[self.elbow] = self.settings.beta_elbow
-        unknown = sorted(set(self.settings.torque_weights) - set(names))
-        if unknown:
-            raise KeyError(f"torque_weights: {unknown} are not coordinates of the model ({', '.join(names)})")
-        for name, weight in self.settings.torque_weights.items():
-            beta[names.index(name)] = float(weight)
+        beta = self.prices
         torques = ControlBlock("Q_H", names, -bound, bound, lambda s: s["tau"],
                                columns=tuple(f"{n}_torque" for n in names),
                                sto_columns=tuple(f"{n}_moment" for n in names))
@@ -189,7 +217,7 @@ class StudyModel:
                                                          s.wen_epsilon), newton_model=newton)
         applied = Dynamics("muscles", APPLIED, lambda pt: self.geometry.moment_arms(pt["q"]).T @ pt["F_M"])
         return Part("muscles", controls=(forces,), terms=(term,), rate_terms=(rate,), dynamics=(applied,),
-                    responses=(self.muscle_responses,))
+                    responses=(self.muscle_responses, self.sharing_responses))
 
     def _wen_torque(self, pt):
         """The elbow torque in Wen's x_s: the identified one, or the residual control Q_H,E."""
@@ -211,6 +239,40 @@ class StudyModel:
     def torque_responses(self, sol: Solution) -> dict:
         return {"residual_elbow_torque_rms_nm":
                 float(np.sqrt(np.mean(sol.trajectory.controls["Q_H"][self.elbow] ** 2)))}
+
+    def muscle_moments(self, sol: Solution) -> np.ndarray:
+        """Each muscle's moment d_k(q) F_k about each coordinate at the collocation points, (P, muscles, n)."""
+        qc = sol.trajectory.points["q"].T
+        D = np.asarray(self.geometry.moment_arms.map(qc.shape[0])(qc.T)).reshape(len(MUSCLES), qc.shape[0], self.n)
+        F = sol.trajectory.controls_at_points("F_M").T
+        return np.transpose(D, (1, 0, 2)) * F[:, :, None]
+
+    def sharing_responses(self, sol: Solution) -> dict:
+        """How each joint's torque is shared (muscles.sharing), from the muscles' moments and Q_H at the collocation
+        points: the antagonist share of the elbow moment; the muscles' share of the residual coordinates' torque,
+        per coordinate they cross and over all of them (RMS over the coordinates and the motion); each reserve's
+        peak over its joint's peak torque, and the largest of them; the peak activation and its muscle. The torque
+        a joint gets is the muscles' moment plus its Q_H (with a device, what the user delivers)."""
+        moments = self.muscle_moments(sol)
+        by_muscles = moments.sum(axis=1)
+        delivered = by_muscles + sol.trajectory.controls_at_points("Q_H").T
+        crossed = np.any(np.abs(moments) > 0, axis=(0, 1))
+        residual = [j for j, r in enumerate(self.roles) if r != RESERVE and crossed[j]]
+        reserves = [j for j, r in enumerate(self.roles) if r == RESERVE]
+        reserve_peak = {self.names[j]: sharing.peak_share_pct(delivered[:, j] - by_muscles[:, j], delivered[:, j])
+                        for j in reserves}
+        peak, k = sharing.peak_activation(sol.trajectory.controls_at_points("F_M").T, self.fmax)
+        known = [v for v in reserve_peak.values() if v is not None]
+        return {
+            "antagonist_share_pct": sharing.antagonist_share_pct(moments[:, :, self.elbow], sol.ocp.grid.quadrature),
+            "residual_muscle_share_pct": sharing.muscle_share_pct(by_muscles[:, residual], delivered[:, residual])
+            if residual else None,
+            "reserve_peak_share_pct": max(known) if known else None,
+            "peak_activation": peak,
+            "sharing": {"muscle_share_pct": {self.names[j]: sharing.muscle_share_pct(by_muscles[:, j], delivered[:, j])
+                                             for j in residual},
+                        "reserve_peak_share_pct": reserve_peak, "peak_activation_muscle": MUSCLES[k]},
+        }
 
     def muscle_elbow_torque(self, sol: Solution) -> tuple[np.ndarray, np.ndarray]:
         """(Σ d_k F_k about the elbow, moment arms (P, 7)) at the collocation points."""
@@ -256,7 +318,7 @@ def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSet
     model, cost = parse_variant(variant)
     return OCPSettings(model=model, cost=cost or "cr", n_intervals=solver_cfg["n_intervals"],
                        degree=solver_cfg["degree"], controls=solver_cfg["controls"],
-                       beta_elbow=solver_cfg["beta_elbow"], wen_epsilon=solver_cfg["wen"]["epsilon"],
+                       pricing=Pricing.from_config(solver_cfg), wen_epsilon=solver_cfg["wen"]["epsilon"],
                        wen_torque=solver_cfg["wen"]["torque"], wen_hessian=solver_cfg["wen"]["hessian"],
                        muscle_variant=muscles_cfg["variant"],
                        conditional_switch_deg=muscles_cfg["conditional_switch_deg"],

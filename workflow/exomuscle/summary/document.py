@@ -61,8 +61,28 @@ def _agrees(x) -> str:
 DETAIL = ["item", "case", "quantity", "unit", "study", "ours", "relative_pct", "agrees", "reason"]
 
 
-def markdown(rows: pd.DataFrame, figures: list[Figure], study: str, sources: dict[str, str], folder: str) -> str:
-    """`folder`: where the Markdown file is written (its figure links are relative to it)."""
+def plausibility_lines(checks: pd.DataFrame | None) -> list[str]:
+    """The functional-task solves that fail a stated check, each naming the check (config `plausibility`)."""
+    if checks is None or not len(checks):
+        return []
+    failed = checks[~checks["passed"].astype(bool)]
+    solves = checks.groupby(["task", "model", "cost"]).ngroups
+    if not len(failed):
+        return [f"Plausibility of the forces: every one of the {solves} functional-task solves passes every "
+                f"stated check ({len(checks)} checks, results/tasks/<study>/checks.csv).", ""]
+    lines = [f"Plausibility of the forces: {failed.groupby(['task', 'model', 'cost']).ngroups} of the {solves} "
+             f"functional-task solves fail a stated check ({len(failed)} of {len(checks)} checks, "
+             "results/tasks/<study>/checks.csv):", ""]
+    for (task, cost), g in failed.groupby(["task", "cost"], sort=False):
+        named = "; ".join(f"{c} ({'missing' if pd.isna(v) else f'{v:.3g}'})" for c, v in zip(g["check"], g["value"]))
+        lines.append(f"- {task} {cost}: {named}")
+    return lines + [""]
+
+
+def markdown(rows: pd.DataFrame, figures: list[Figure], study: str, sources: dict[str, str], folder: str,
+             checks: pd.DataFrame | None = None) -> str:
+    """`folder`: where the Markdown file is written (its figure links are relative to it); `checks`: the
+    functional tasks' plausibility checks (their failures are listed after the overview)."""
     ov = overview(rows)
     lines = [f"# Reproduction summary: study `{study}`", "",
              "Every number of the study this pipeline reproduces, beside ours. A number agrees when it is within 10 % "
@@ -75,7 +95,7 @@ def markdown(rows: pd.DataFrame, figures: list[Figure], study: str, sources: dic
         largest = "" if r.largest_difference_pct is None else f"{r.largest_difference_pct:.3g} %"
         lines.append(f"| {r.chapter} | {r.item} | {r.what} | {r.numbers} | {r.agree} | {largest} | "
                      f"{'; '.join(r.reasons)} |")
-    lines += ["", "Sources: " + ", ".join(f"`{p}`" for p in sources.values()), ""]
+    lines += ["", *plausibility_lines(checks), "Sources: " + ", ".join(f"`{p}`" for p in sources.values()), ""]
     for chapter, title in CHAPTERS.items():
         g = rows[rows["chapter"] == chapter]
         figs = [f for f in figures if f.chapter == chapter]
@@ -106,9 +126,10 @@ def _csv_table(header: list[str], body: list[list[str]], title: str = "") -> lis
     return lines + [""]
 
 
-def restructuredtext(rows: pd.DataFrame, figures: list[Figure], study: str, linkable: set[str]) -> str:
+def restructuredtext(rows: pd.DataFrame, figures: list[Figure], study: str, linkable: set[str],
+                     checks: pd.DataFrame | None = None) -> str:
     """The report's landing page. `linkable` are the figure file names the report holds once (Snakemake links a
-    result by its file name: `name.png`_ opens it)."""
+    result by its file name: `name.png`_ opens it); `checks` as for `markdown`."""
     ov = overview(rows)
     title = f"Reproduction summary: study {study}"
     lines = [title, "=" * len(title), "",
@@ -120,6 +141,7 @@ def restructuredtext(rows: pd.DataFrame, figures: list[Figure], study: str, link
             for r in ov.itertuples(index=False)]
     lines += _csv_table(["chapter", "item", "what", "numbers", "agree", "largest difference",
                          "why the others differ"], body, "The study's tables beside ours")
+    lines += [line.replace("{", "(").replace("}", ")") for line in plausibility_lines(checks)]
     for chapter, heading in CHAPTERS.items():
         g = rows[rows["chapter"] == chapter]
         figs = [f for f in figures if f.chapter == chapter]

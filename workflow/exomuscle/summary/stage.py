@@ -2,7 +2,8 @@
 report's landing page (landing.rst), summary.md and summary.csv. Callable by keyword outside Snakemake.
 
 Which comparisons appear follows from which stage artifacts are given (`sources`: name -> path; a stage that
-is not part of the run is simply absent): the summary never runs anything itself.
+is not part of the run is simply absent): the summary never runs anything itself. `task_checks`, the functional
+tasks' plausibility checks, is no comparison with the study: its failures are listed after the overview.
 """
 from __future__ import annotations
 
@@ -64,10 +65,12 @@ def write_summary(study: str, sources: dict[str, str], muscles_variant: str, cos
     if len(unexplained):
         log.warning("%d differences have no reason recorded: %s", len(unexplained),
                     sorted(set(unexplained["item"] + " " + unexplained["quantity"])))
+    checks = pd.read_csv(sources["task_checks"]) if "task_checks" in sources else None
     write_table_csv(summary_csv, table)
     write_text_atomic(summary_md, document.markdown(table, figs, study, sources,
-                                                       str(Path(summary_md).parent)))
-    write_text_atomic(landing_rst, document.restructuredtext(table, figs, study, {n for n, k in names.items() if k == 1}))
+                                                       str(Path(summary_md).parent), checks))
+    write_text_atomic(landing_rst, document.restructuredtext(table, figs, study, {n for n, k in names.items() if k == 1},
+                                                             checks))
     log.info("summary: %d numbers of %d items, %d agree", int(table["agrees"].notna().sum()),
              table["item"].nunique(), int((table["agrees"] == True).sum()))  # noqa: E712
     return table

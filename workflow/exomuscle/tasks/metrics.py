@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from exomuscle.muscles import sharing
 from exomuscle.muscles.definition import MUSCLES
 
 TRICEPS = ("TRIlong", "TRIlat", "TRImed")
@@ -30,14 +31,22 @@ def _integral(t: np.ndarray, y: np.ndarray) -> float:
     return float(np.trapezoid(y, t)) if len(t) > 1 else float(y.sum())
 
 
+def trapezoid_weights(t: np.ndarray) -> np.ndarray | None:
+    """The trapezoidal rule's weight of each sample (None for a single sample: a plain sum)."""
+    if len(t) < 2:
+        return None
+    dt = np.diff(t)
+    w = np.zeros(len(t))
+    w[:-1] += dt / 2
+    w[1:] += dt / 2
+    return w
+
+
 def antagonist_share_pct(moments: pd.DataFrame) -> float | None:
-    """The antagonists' share of the total absolute muscle moment over the motion (%); None without moment."""
-    m = moments[list(MUSCLES)].to_numpy()
-    t = moments["time"].to_numpy()
-    net = m.sum(axis=1, keepdims=True)
-    opposing = np.where(np.sign(m) * np.sign(net) < 0, np.abs(m), 0.0).sum(axis=1)
-    total = _integral(t, np.abs(m).sum(axis=1))
-    return None if total <= 0 else 100.0 * _integral(t, opposing) / total
+    """The antagonists' share of the total absolute muscle moment over the motion (%, muscles.sharing, by the
+    trapezoidal rule over the table's times); None without moment."""
+    return sharing.antagonist_share_pct(moments[list(MUSCLES)].to_numpy(),
+                                        trapezoid_weights(moments["time"].to_numpy()))
 
 
 def triceps_in_flexion(moments: pd.DataFrame, forces: pd.DataFrame) -> dict:

@@ -4,8 +4,9 @@ Each solve folder results/tasks/<study>/<task>/<variant>/ holds what the OCP sta
 (stats.json, states.csv/.sto, controls.csv/.sto with one column per muscle force in N), the weights' source in
 stats.json, and for OpenSim (with the exported model.osim) the motion (motion.mot, degrees) and, for the muscle
 models, the forces acting at the same times (muscle_forces.sto, the muscles' names as columns); and for the muscle
-models the muscles' elbow moments (elbow_moments.csv) and their co-contraction with the share of the shoulder's
-flexion torque the muscles carry (stats.json "cocontraction", exomuscle.tasks.metrics).
+models the muscles' elbow moments (elbow_moments.csv), the triceps' force while the elbow flexes and the share of
+the shoulder's flexion torque (inverse dynamics) the muscles carry (stats.json "cocontraction",
+exomuscle.tasks.metrics), beside the sharing responses every solve with muscles has (muscles.sharing).
 """
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.moments import moments_about
 from exomuscle.ocp.results import acting_controls, control_table, state_table, write_solve
 from exomuscle.ocp.study_models import build
-from exomuscle.tasks.metrics import SHOULDER, cocontraction
+from exomuscle.tasks.metrics import SHOULDER, shoulder_flexion_by_muscles_pct, triceps_in_flexion
 
 log = logging.getLogger(__name__)
 
@@ -48,7 +49,8 @@ def solve_task(inputs: dict, task: str, variant: str, solver_cfg: dict, muscles_
         write_muscle_forces(out / "muscle_forces.sto", forces["time"], forces[list(MUSCLES)].to_numpy(),
                             name=f"{task}_{variant}_forces")
         shoulder = moments_about(model, muscles_cfg, states, forces, coordinate=SHOULDER)
-        extra["cocontraction"] = cocontraction(moments, forces, shoulder, pd.read_csv(inputs["torques"]))
+        extra["cocontraction"] = {**triceps_in_flexion(moments, forces), "shoulder_flexion_by_muscles_pct":
+                                  shoulder_flexion_by_muscles_pct(shoulder, pd.read_csv(inputs["torques"]))}
     record = write_solve(ocp, sol, out, task, extra)
     log.info("%s %s at %s: %s, %d iterations, %.2f s, RMSE_traj %.3f mm", task, variant, weights, record["status"],
              record["iter"], record["wall_s"], record["rmse_traj_mm"])

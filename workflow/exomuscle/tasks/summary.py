@@ -1,6 +1,7 @@
 """The stage's tables: every (task, variant)'s responses and forces beside the study's (Tables 4.12, 4.14-4.16),
-in long format (summary.csv) and shaped like the study's tables (summary_wide.csv), and the study's comparisons
-restated from our numbers (extremes.csv: which cost gives the lowest and highest rRMS_FM per muscle and task)."""
+in long format (summary.csv) and shaped like the study's tables (summary_wide.csv), the study's comparisons
+restated from our numbers (extremes.csv: which cost gives the lowest and highest rRMS_FM per muscle and task), and
+every solve against the stated plausibility checks (checks.csv, muscles.plausibility)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -10,13 +11,13 @@ import pandas as pd
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.resources import resource
 from exomuscle.core.vocabulary import COST_NAMES, parse_variant
+from exomuscle.muscles import plausibility, sharing
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.ocp.records import read_stats
 
 LONG_COLUMNS = ["study", "task", "model", "cost", "quantity", "muscle", "value", "study_value", "status", "success"]
-RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")  # timings stay in stats.json and the wide table
-COCONTRACTION = ("antagonist_share_pct", "triceps_rms_in_flexion_n", "flexion_time_fraction",
-                 "shoulder_flexion_by_muscles_pct")
+RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct", *sharing.RESPONSES)  # timings stay in stats.json, the wide table
+COCONTRACTION = ("triceps_rms_in_flexion_n", "flexion_time_fraction", "shoulder_flexion_by_muscles_pct")
 EXTREME_COLUMNS = ["task", "muscle", "n_costs", "ours_lowest", "ours_highest", "study_lowest", "study_highest",
                    "same_lowest", "same_highest"]
 PER_MUSCLE = {"rrms_fm_pct": "rrms_fm_pct", "force_roughness": "force_roughness"}
@@ -74,7 +75,7 @@ def wide_table(long: pd.DataFrame, wall_s: dict[tuple[str, str, str], float] | N
             hit = g[(g["quantity"] == "rrms_fm_pct") & (g["muscle"] == m)]
             row[f"rrms_fm_{m}_pct"] = hit["value"].iloc[0] if len(hit) else None
             row[f"study_rrms_fm_{m}_pct"] = hit["study_value"].iloc[0] if len(hit) else None
-        for q in ("antagonist_share_pct", "shoulder_flexion_by_muscles_pct"):
+        for q in (*sharing.RESPONSES, "shoulder_flexion_by_muscles_pct"):
             hit = g[g["quantity"] == q]
             row[q] = hit["value"].iloc[0] if len(hit) else None
         rows.append(row)
@@ -144,14 +145,44 @@ def _by_cost(g: pd.DataFrame, column: str) -> str:
     return "; ".join(parts) or "none"
 
 
+def checks_table(stats: dict[tuple[str, str], dict], checks: list[plausibility.Check]) -> pd.DataFrame:
+    """One row per (solve, check that applies to it), sorted like the long table."""
+    rows = []
+    for (task, variant), s in sorted(stats.items()):
+        model, cost = parse_variant(variant)
+        for row in plausibility.judge(s, task, cost, checks):
+            rows.append({"task": task, "model": model, "cost": cost or "", **row, "status": s["status"],
+                         "success": bool(s["success"])})
+    return pd.DataFrame(rows, columns=plausibility.COLUMNS)
+
+
+def check_statements(table: pd.DataFrame) -> list[str]:
+    """The solves that fail a stated check, naming the check (Markdown lines)."""
+    failed = plausibility.failures(table)
+    if not len(table):
+        return []
+    head = (f"Plausibility ({len(table)} checks of {table.groupby(['task', 'model', 'cost']).ngroups} solves, "
+            "config `plausibility`): ")
+    if not len(failed):
+        return ["", head + "every solve passes every check."]
+    lines = ["", head + f"{len(failed)} fail:", ""]
+    for r in failed.itertuples(index=False):
+        value = "missing" if pd.isna(r.value) else f"{r.value:.3g}"
+        lines.append(f"- {r.task} {COST_NAMES.get(r.cost, r.cost)}: {r.check} fails ({value})")
+    return lines
+
+
 def write_summary(stats_paths: dict[tuple[str, str], str], study: str, out_long: str, out_wide: str,
-                  out_extremes: str, out_statements: str) -> pd.DataFrame:
+                  out_extremes: str, out_statements: str, out_checks: str,
+                  plausibility_cfg: dict | None = None) -> pd.DataFrame:
     stats = {key: read_stats(p) for key, p in stats_paths.items()}
     long = long_table(stats, study)
     ext = extremes(long)
+    checks = checks_table(stats, plausibility.checks_from_config(plausibility_cfg or {}))
     wall = {(task, *_model_cost(variant)): s["wall_s"] for (task, variant), s in stats.items()}
     write_table_csv(out_long, long)
     write_table_csv(out_wide, wide_table(long, wall))
     write_table_csv(out_extremes, ext)
-    Path(out_statements).write_text(statements(long, ext))
+    write_table_csv(out_checks, checks)
+    Path(out_statements).write_text(statements(long, ext) + "\n".join(check_statements(checks)) + "\n")
     return long
