@@ -58,6 +58,11 @@ ocp:
   force_rate_weight: 1.0e-3
   points_per_job: 4
   beta_elbow: 1000.0
+  generalised_forces:
+    pricing: study
+    reserves: [elbow_flexion]
+    optimal_force_nm: {reserve: 0.01, residual: 1.0}
+    coordinates: {}
   wen:
     epsilon: 1.0e+6
     torque: inverse_dynamics
@@ -90,6 +95,11 @@ rsm:
       rmse_traj_mm: {low: null, high: null, shape: 1.0, weight: 1.0}
       iter: {low: null, high: null, shape: 1.0, weight: 1.0}
       rrmse_q_pct: {low: null, high: null, shape: 1.0, weight: 1.0}
+      # how the forces share the joints' torque (muscles.sharing), each against its target (config/README.md)
+      antagonist_share_pct: {low: null, high: null, shape: 1.0, weight: 1.0, target: 5.0}
+      residual_muscle_share_pct: {low: null, high: null, shape: 1.0, weight: 1.0, target: 20.0}
+      peak_activation: {low: null, high: null, shape: 1.0, weight: 1.0, target: 0.6}
+      reserve_peak_share_pct: {low: null, high: null, shape: 1.0, weight: 1.0, target: 10.0}
   step1:
     p_T: [1.0, 1.0e+2]
     p_Q: [1.0e-6, 1.0e-4]
@@ -102,12 +112,20 @@ rsm:
     p_T: 1.0e+3
     r_Q: [-8.0, -4.0]
     levels: 5
-    scales: {rmse_traj_mm: log10, iter: auto, rrmse_q_pct: log10}
+    scales: {rmse_traj_mm: log10, iter: auto, rrmse_q_pct: log10, antagonist_share_pct: auto,
+             residual_muscle_share_pct: auto, peak_activation: auto, reserve_peak_share_pct: auto}
     targets: {rmse_traj_mm: 0.1, iter: null, rrmse_q_pct: 1.0}
     indifference_pct: {rmse_traj_mm: null, iter: 20.0, rrmse_q_pct: null}
     pmu_search: predicted
     limits: {r_Q: [-12.0, 2.0], r_Mu: [-20.0, 2.0]}
     narrow_to_decades: 1.0
+
+plausibility:                     # stated checks every functional-task solve must pass (config/README.md)
+  rrmse_q_pct: {max: 15.0}
+  antagonist_share_pct: {max: 5.0, costs: [cr]}
+  peak_activation: {max: 0.6, tasks: [es, zc, ar]}
+  reserve_peak_share_pct: {max: 10.0}
+  residual_muscle_share_pct: {max: 20.0}
 
 forces:
   enabled: true

@@ -364,6 +364,35 @@ properties:
         minimum: 1
         maximum: 1.0e+9
         default: 1000.0
+      generalised_forces:
+        description: What each coordinate's generalised force Q_H stands for and its price in the torque term Q = integral of sum (Q_H/tau_opt)^2 (exomuscle/ocp/pricing.py). With muscles, a coordinate they actuate has a reserve (kept weak, so the muscles carry the joint), any other a residual (standing in for the muscles the model leaves out); without muscles every Q_H is a residual. tau_opt is in N m against 1 N m, so the study's weights keep their meaning.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          pricing:
+            description: study (Eq. 4.5 - beta_elbow on the squared elbow torque when muscles act, 1 elsewhere, i.e. tau_opt = 1/sqrt(beta_elbow) N m on the elbow and 1 N m on every other coordinate) or optimal_force (the optimal torque of each role, optimal_force_nm, and of the coordinates named in coordinates).
+            type: string
+            enum: [study, optimal_force]
+            default: study
+          reserves:
+            description: The coordinates whose Q_H is a reserve when muscles act (each must be crossed by a muscle of the model); every other coordinate's is a residual.
+            type: array
+            items: {type: string}
+            default: [elbow_flexion]
+          optimal_force_nm:
+            description: The optimal torque tau_opt (N m) of a reserve and of a residual, with pricing optimal_force.
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              reserve: {description: tau_opt of a reserve (N m)., type: number, exclusiveMinimum: 0, default: 0.01}
+              residual: {description: tau_opt of a residual (N m)., type: number, exclusiveMinimum: 0, default: 1.0}
+          coordinates:
+            description: tau_opt (N m) of named coordinates, over their role's (pricing optimal_force only).
+            type: object
+            additionalProperties: {description: tau_opt of the named coordinate (N m)., type: number, exclusiveMinimum: 0}
+            default: {}
       wen:
         description: Wen cost (Eq. 4.9) settings.
         type: object
@@ -548,6 +577,22 @@ properties:
                 description: rRMSE of the muscles' elbow torque (%), step 2 only.
                 $ref: "#/$defs/desirability"
                 default: {low: null, high: null, shape: 1.0, weight: 1.0}
+              antagonist_share_pct:
+                description: "The antagonists' share of the absolute muscle moment about the elbow (%), step 2 only; target 5 % (config/README.md, plausibility)."
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0, target: 5.0}
+              residual_muscle_share_pct:
+                description: "The modelled muscles' share of the residual coordinates' torque (%), step 2 only; target 20 %."
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0, target: 20.0}
+              peak_activation:
+                description: "The largest F/F_max of any muscle, step 2 only; target 0.6."
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0, target: 0.6}
+              reserve_peak_share_pct:
+                description: "A reserve's peak over its joint's peak torque (%), step 2 only; target 10 % (OpenSim's guideline)."
+                $ref: "#/$defs/desirability"
+                default: {low: null, high: null, shape: 1.0, weight: 1.0, target: 10.0}
       step1:
         description: Initial design space of step 1 (the study - [1, 1e2] x [1e-6, 1e-4]).
         type: object
@@ -625,6 +670,10 @@ properties:
               rmse_traj_mm: {description: Scale of RMSE_traj's model., $ref: "#/$defs/scale", default: log10}
               iter: {description: Scale of the iterations' model., $ref: "#/$defs/scale", default: auto}
               rrmse_q_pct: {description: Scale of rRMSE_Q's model (step 2)., $ref: "#/$defs/scale", default: log10}
+              antagonist_share_pct: {description: Scale of the antagonist share's model (step 2)., $ref: "#/$defs/scale", default: auto}
+              residual_muscle_share_pct: {description: Scale of the residual coordinates' muscle share's model (step 2)., $ref: "#/$defs/scale", default: auto}
+              peak_activation: {description: Scale of the peak activation's model (step 2)., $ref: "#/$defs/scale", default: auto}
+              reserve_peak_share_pct: {description: Scale of the reserve's peak share's model (step 2)., $ref: "#/$defs/scale", default: auto}
           targets:
             description: Per response, a value good enough that anything below it is as good (the desirability's low never falls below it; when every run of a design meets it, the response is fully desirable over the whole space). Without targets, observed ranges make the best run fully desirable however good every run is, and a response that keeps improving as a ratio falls keeps moving the space (config/README.md). null for no target.
             type: object
@@ -661,6 +710,64 @@ properties:
             properties:
               r_Q: {description: Limits of r_Q = log10(p_Q/p_T)., type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-12.0, 2.0]}
               r_Mu: {description: Limits of r_Mu = log10(p_Mu/p_T)., type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-20.0, 2.0]}
+
+  # --- what a physiologist checks before believing a solve's forces -----------------------------------------
+  plausibility:
+    description: Stated checks every functional-task solve with muscles must pass (exomuscle/muscles/plausibility.py), each an upper limit on one response of its stats.json, optionally for some costs or tasks only; results/tasks/<study>/checks.csv lists every check of every solve, and the reproduction summary names each solve that fails one. An empty mapping checks nothing.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rrmse_q_pct:
+        description: rRMSE_Q (%) - the muscles carry the elbow's load (the study's worst is 14.6 %).
+        type: object
+        additionalProperties: false
+        required: [max]
+        default: {max: 15.0}
+        properties:
+          max: {description: The upper limit., type: number}
+          costs: {description: The muscle costs the check applies to (every one when absent)., type: array, items: {type: string, enum: [cr, fo, wen]}}
+          tasks: {description: The tasks the check applies to (every one when absent)., type: array, items: {type: string, enum: [efe, es, zc, ar]}}
+      antagonist_share_pct:
+        description: The antagonists' share of the absolute muscle moment about the elbow (%); Crowninshield's cost pays for no opposing force.
+        type: object
+        additionalProperties: false
+        required: [max]
+        default: {max: 5.0, costs: [cr]}
+        properties:
+          max: {description: The upper limit., type: number}
+          costs: {description: The muscle costs the check applies to (every one when absent)., type: array, items: {type: string, enum: [cr, fo, wen]}}
+          tasks: {description: The tasks the check applies to (every one when absent)., type: array, items: {type: string, enum: [efe, es, zc, ar]}}
+      peak_activation:
+        description: The largest F/F_max of any muscle at any instant (light daily tasks).
+        type: object
+        additionalProperties: false
+        required: [max]
+        default: {max: 0.6, tasks: [es, zc, ar]}
+        properties:
+          max: {description: The upper limit., type: number}
+          costs: {description: The muscle costs the check applies to (every one when absent)., type: array, items: {type: string, enum: [cr, fo, wen]}}
+          tasks: {description: The tasks the check applies to (every one when absent)., type: array, items: {type: string, enum: [efe, es, zc, ar]}}
+      reserve_peak_share_pct:
+        description: A reserve's peak over its joint's peak torque (%; OpenSim's simulation guideline - under 10 %).
+        type: object
+        additionalProperties: false
+        required: [max]
+        default: {max: 10.0}
+        properties:
+          max: {description: The upper limit., type: number}
+          costs: {description: The muscle costs the check applies to (every one when absent)., type: array, items: {type: string, enum: [cr, fo, wen]}}
+          tasks: {description: The tasks the check applies to (every one when absent)., type: array, items: {type: string, enum: [efe, es, zc, ar]}}
+      residual_muscle_share_pct:
+        description: The modelled muscles' share of the residual coordinates' torque (RMS over the coordinates they cross and the motion, %).
+        type: object
+        additionalProperties: false
+        required: [max]
+        default: {max: 20.0}
+        properties:
+          max: {description: The upper limit., type: number}
+          costs: {description: The muscle costs the check applies to (every one when absent)., type: array, items: {type: string, enum: [cr, fo, wen]}}
+          tasks: {description: The tasks the check applies to (every one when absent)., type: array, items: {type: string, enum: [efe, es, zc, ar]}}
 
   # --- muscle forces during the functional tasks (4.1.3, 4.2.3) ---------------------------------------------
   forces:
@@ -1496,6 +1603,7 @@ $defs:
       high: {description: "At or above: desirability 0 (null: the design's maximum).", type: [number, "null"], default: null}
       shape: {description: Shape exponent s of ((high - y)/(high - low))^s., type: number, exclusiveMinimum: 0, default: 1.0}
       weight: {description: Exponent of this response in the weighted geometric mean., type: number, exclusiveMinimum: 0, default: 1.0}
+      target: {description: "A value good enough that anything below it is as good (low never falls below it; a response whose every run meets it is fully desirable everywhere; a verification that predicts and solves it at or below the target agrees whatever the RSD). Absent or null for none.", type: [number, "null"], exclusiveMinimum: 0}
   scale:
     description: The scale a response's quadratic model is fitted on.
     type: string

@@ -11,6 +11,7 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
+from exomuscle.muscles.sharing import RESPONSES as SHARING
 from exomuscle.rsm import stage
 from exomuscle.rsm.contracts import Decision, Final, Optimum, PmuBound, Space, Verification
 
@@ -18,7 +19,7 @@ CFG = {"n_center": 5, "max_iterations": 4, "coding": "linear", "step1": {"p_T": 
        "step2": {"design": "fcd"},
        "desirability": {"threshold": 0.9, "scope": "space",
                         "responses": {r: {"low": 0.0, "high": None, "shape": 1.0, "weight": 1.0}
-                                      for r in ("rmse_traj_mm", "iter", "rrmse_q_pct")}}}
+                                      for r in stage.MUSCLE_RESPONSES}}}
 SPACE = {"p_T": (1.0, 1e2), "p_Q": (1e-6, 1e-4)}
 OPTIMUM = Optimum(coded={"x_pT": 0.3, "x_pQ": -0.4}, actual={"p_T": 65.35, "p_Q": 3.07e-5}, desirability=0.65,
                   predicted={"rmse_traj_mm": 0.5, "iter": 20.0}, at_bound={"x_pT": None, "x_pQ": "upper"},
@@ -160,7 +161,7 @@ def solved_iteration(tmp_path, responses, fail=()):
     points = pd.read_csv(paths["ocp"])
     coded = table.set_index("point_id").loc[points["point_id"], ["x_pT", "x_pQ"]].to_numpy()
     out = points.assign(status="Solve_Succeeded", success=True, wall_s=0.5, T=1.0, Q=np.linspace(1, 2, len(points)),
-                        Mu=0.0, objective=1.0, rrmse_q_pct=np.nan,
+                        Mu=0.0, objective=1.0, rrmse_q_pct=np.nan, **dict.fromkeys(SHARING, np.nan),
                         **{name: fn(coded) for name, fn in responses.items()})
     for pid in fail:
         out.loc[out["point_id"] == pid, ["status", "success"]] = ["Maximum_Iterations_Exceeded", False]

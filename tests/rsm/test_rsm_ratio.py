@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from exomuscle.muscles.sharing import RESPONSES as SHARING
 from exomuscle.rsm import doe, ratio, stage
 from exomuscle.rsm import surface as rsm
 from exomuscle.rsm.contracts import Decision, Final, Optimum, Space
@@ -18,7 +19,7 @@ from exomuscle.rsm.contracts import Decision, Final, Optimum, Space
 P_T = 1.0e3
 DESIRABILITY = {"threshold": 0.9, "scope": "space",
                 "responses": {r: {"low": 0.0, "high": None, "shape": 1.0, "weight": 1.0}
-                              for r in ("rmse_traj_mm", "iter", "rrmse_q_pct")}}
+                              for r in stage.MUSCLE_RESPONSES}}
 SCALES = {"rmse_traj_mm": "log10", "iter": "linear", "rrmse_q_pct": "log10"}
 NO_TARGETS = {"rmse_traj_mm": None, "iter": None, "rrmse_q_pct": None}
 CFG = {"n_center": 5, "max_iterations": 4, "desirability": DESIRABILITY,
@@ -151,7 +152,7 @@ def ratio_iteration(tmp_path, variant, space, responses, cfg=CFG, iteration=0):
     r = {f: solved[f].to_numpy() for f in ratio.factors_of(variant)}
     out = solved[["point_id", "p_T", "p_Q", "p_Mu"]].assign(
         status="Solve_Succeeded", success=True, wall_s=0.5, T=1.0, Q=np.linspace(1, 2, len(solved)), Mu=0.0,
-        objective=1.0, **{"rrmse_q_pct": np.nan, **{name: fn(r) for name, fn in responses.items()}})
+        objective=1.0, **{"rrmse_q_pct": np.nan, **dict.fromkeys(SHARING, 1.0), **{name: fn(r) for name, fn in responses.items()}})
     out.to_csv(tmp_path / "responses.csv", index=False)
     return stage.fit_iteration(paths["full"], str(tmp_path / "responses.csv"), paths["space"], variant, iteration,
                                cfg, str(tmp_path / "fit"), str(tmp_path / "decision.json"))
@@ -314,7 +315,7 @@ def solve_search_iteration(tmp_path, variant, space, responses, cfg, iteration, 
     out = todo[["point_id", "p_T", "p_Q", "p_Mu"]].assign(
         status=np.where(ok, "Solve_Succeeded", "Maximum_Iterations_Exceeded"), success=ok, wall_s=0.5, T=1.0,
         Q=1.0 + np.arange(len(todo)), Mu=0.0, objective=1.0,
-        **{"rrmse_q_pct": np.nan, **{name: fn(r) for name, fn in responses.items()}})
+        **{"rrmse_q_pct": np.nan, **dict.fromkeys(SHARING, 1.0), **{name: fn(r) for name, fn in responses.items()}})
     out.to_csv(it / "responses.csv", index=False)
     decision = stage.fit_iteration(paths["design"], str(it / "responses.csv"), paths["space"], variant, iteration,
                                    cfg, str(it / "fit"), str(it / "decision.json"), reused_csv=paths["reused"],
@@ -337,7 +338,7 @@ def confirm_search_iteration(tmp_path, variant, previous, responses, cfg, iterat
     r = {f: todo[f].to_numpy() for f in ratio.factors_of(variant)}
     todo[["point_id", "p_T", "p_Q", "p_Mu"]].assign(
         status="Maximum_Iterations_Exceeded" if fail else "Solve_Succeeded", success=not fail, wall_s=0.5, T=1.0,
-        Q=1.0, Mu=0.0, objective=1.0, **{"rrmse_q_pct": np.nan, **{name: fn(r) for name, fn in responses.items()}}
+        Q=1.0, Mu=0.0, objective=1.0, **{"rrmse_q_pct": np.nan, **dict.fromkeys(SHARING, 1.0), **{name: fn(r) for name, fn in responses.items()}}
     ).to_csv(it / "responses.csv", index=False)
     out = stage.fit_iteration(paths["design"], str(it / "responses.csv"), paths["space"], variant, iteration, cfg,
                               str(it / "fit"), str(it / "decision.json"), reused_csv=paths["reused"],
@@ -559,7 +560,7 @@ def test_step_two_with_auto_scales_and_the_summary(tmp_path, no_figures):
     verify = pd.read_csv(tmp_path / "verify.csv")
     assert verify.iloc[0][["p_T", "p_Q", "p_Mu"]].to_dict() == pytest.approx(decision.optimum.ocp_weights)
     r = ratio.ratios(decision.optimum.ocp_weights)
-    verify.assign(status="Solve_Succeeded", success=True, wall_s=1.5,
+    verify.assign(status="Solve_Succeeded", success=True, wall_s=1.5, **dict.fromkeys(SHARING, 1.0),
                   **{k: float(fn({f: np.array(v) for f, v in r.items()})) for k, fn in responses.items()}).to_csv(
         tmp_path / "v.csv", index=False)
     summary = stage.summarise([str(tmp_path / "it0" / "decision.json")], str(tmp_path / "v.csv"), "amm-cr",

@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
+from exomuscle.muscles.sharing import RESPONSES as SHARING
 from exomuscle.rsm import doe, stage, thesis
 from exomuscle.rsm import surface
 from exomuscle.rsm.contracts import Final, Optimum, PmuBound
@@ -20,7 +21,7 @@ CFG = {"n_center": 5, "max_iterations": 4, "coding": "linear", "step1": {"p_T": 
        "step2": {"design": "fcd"},
        "desirability": {"threshold": 0.9, "scope": "space",
                         "responses": {r: {"low": 0.0, "high": None, "shape": 1.0, "weight": 1.0}
-                                      for r in ("rmse_traj_mm", "iter", "rrmse_q_pct")}}}
+                                      for r in stage.MUSCLE_RESPONSES}}}
 
 
 def designed(tmp_path, variant="aom", space=None, kind="fcd"):
@@ -36,7 +37,7 @@ def solved(ocp_csv, response_fns, fail=()):
     full = pd.read_csv(ocp_csv.replace("ocp.csv", "full.csv")).set_index("point_id")
     coded = full.loc[points["point_id"], [c for c in full if c.startswith("x_")]].to_numpy()
     out = points.assign(status="Solve_Succeeded", success=True, wall_s=0.5, T=1.0, Q=np.linspace(1, 2, len(points)),
-                        Mu=0.0, objective=1.0, rrmse_q_pct=np.nan)
+                        Mu=0.0, objective=1.0, rrmse_q_pct=np.nan, **dict.fromkeys(SHARING, 1.0))
     for name, fn in response_fns.items():
         out[name] = fn(coded)
     for pid in fail:
@@ -44,11 +45,11 @@ def solved(ocp_csv, response_fns, fail=()):
     return out
 
 
-def fit(tmp_path, paths, responses, variant="aom", iteration=0, fail=()):
+def fit(tmp_path, paths, responses, variant="aom", iteration=0, fail=(), cfg=CFG):
     table = solved(paths["ocp"], responses, fail)
     responses_csv = tmp_path / "responses.csv"
     table.to_csv(responses_csv, index=False)
-    return stage.fit_iteration(paths["full"], str(responses_csv), paths["space"], variant, iteration, CFG,
+    return stage.fit_iteration(paths["full"], str(responses_csv), paths["space"], variant, iteration, cfg,
                                str(tmp_path / "fit"), str(tmp_path / "decision.json"))
 
 
@@ -185,6 +186,68 @@ def test_summary_and_verification_rsd(tmp_path):
     assert len(pd.read_csv(tmp_path / "history.csv")) == 1
 
 
+def test_a_verification_agrees_within_ten_percent_or_where_both_meet_the_target(tmp_path):
+    """The rmse prediction misses by 12 % RSD: the verification fails without a target, and holds with a 1 mm
+    target that prediction (0.5) and solve (0.6) both meet; a target only one of them meets does not help."""
+    _, paths = designed(tmp_path)
+    fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
+                          "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
+    stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "verify.csv"))
+    pd.read_csv(tmp_path / "verify.csv").assign(status="Solve_Succeeded", success=True, wall_s=0.4,
+                                                 rmse_traj_mm=0.6, iter=20).to_csv(tmp_path / "v.csv", index=False)
+    verdicts = {}
+    for name, targets in (("none", None), ("met", {"rmse_traj_mm": 1.0}), ("missed", {"rmse_traj_mm": 0.55})):
+        stage.summarise([str(tmp_path / "decision.json")], str(tmp_path / "v.csv"), "aom", str(tmp_path / "f.json"),
+                        str(tmp_path / "h.csv"), str(tmp_path / "ver.csv"), targets=targets)
+        final, table = Final.read(tmp_path / "f.json"), pd.read_csv(tmp_path / "ver.csv").set_index("response")
+        assert final.rsd_pct["rmse_traj_mm"] == pytest.approx(100 * np.std([0.5, 0.6], ddof=1) / 0.55, rel=1e-3)
+        assert final.similar == table["similar"].to_dict()
+        verdicts[name] = final.verified
+    assert verdicts == {"none": False, "met": True, "missed": False}
+    assert stage.agreement(0.3, 0.1, 5.0) == (pytest.approx(100 * np.std([0.3, 0.1], ddof=1) / 0.2), True)
+    assert stage.agreement(0.3, 0.1, None)[1] is False and stage.agreement(6.0, 0.1, 5.0)[1] is False
+
+
+def test_the_sharing_responses_are_judged_against_their_targets():
+    """Step 2 fits the study's three responses and the four of force sharing, each with the config's target; the
+    ratio search's own targets override them."""
+    assert stage.responses_of("amm-cr") == (*stage.STUDY_RESPONSES, *SHARING)
+    assert stage.responses_of("aom") == ("rmse_traj_mm", "iter")
+    cfg = {"desirability": {"responses": {**{r: {} for r in stage.STUDY_RESPONSES},
+                                          "antagonist_share_pct": {"target": 5.0},
+                                          "residual_muscle_share_pct": {"target": 20.0},
+                                          "peak_activation": {"target": 0.6},
+                                          "reserve_peak_share_pct": {"target": 10.0}}},
+           "ratio": {"targets": {"rmse_traj_mm": 0.1, "iter": None, "rrmse_q_pct": 1.0}}}
+    assert stage.response_targets("amm-cr", cfg) == {"rmse_traj_mm": None, "iter": None, "rrmse_q_pct": None,
+                                                     "antagonist_share_pct": 5.0, "residual_muscle_share_pct": 20.0,
+                                                     "peak_activation": 0.6, "reserve_peak_share_pct": 10.0}
+    by_ratio = stage.response_targets("amm-cr", cfg, "ratio")
+    assert by_ratio["rmse_traj_mm"] == 0.1 and by_ratio["rrmse_q_pct"] == 1.0 and by_ratio["peak_activation"] == 0.6
+    assert stage.response_targets("aom", cfg, "ratio") == {"rmse_traj_mm": 0.1, "iter": None}
+
+
+def test_a_sharing_response_above_its_target_moves_the_optimum(tmp_path):
+    """RMSE_traj = 1 - 0.4 x_pQ falls towards the upper p_Q bound; the antagonist share 5 + 20 (x_pQ + 0.5) rises
+    there past its 5 % target. Alone, RMSE_traj puts the optimum at the bound. With the share: d_rmse = 0.4 (1 + x)
+    / 1.4 (low 0, high the observed 1.4) and d_share = (35 - share)/30 = 2 (1 - x)/3 above x = -0.5 (1 below), so D²
+    ∝ 1 - x² and the optimum is x_pQ = 0, where the share is 15 %: the calibration trades tracking for sharing."""
+    _, paths = designed(tmp_path, variant="amm-cr", space={"p_T": (1.0, 1e2), "p_Q": (1e-6, 1e-4),
+                                                           "p_Mu": (1e-10, 1e-8)})
+    flat = {"iter": lambda x: 20 + 0 * x[:, 0], "rrmse_q_pct": lambda x: 2.0 + 0 * x[:, 0]}
+    rmse = {"rmse_traj_mm": lambda x: 1.0 - 0.4 * x[:, 1], **flat}
+    cfg = {**CFG, "desirability": {**CFG["desirability"], "responses": {
+        **CFG["desirability"]["responses"],
+        "antagonist_share_pct": {"low": 0.0, "high": None, "shape": 1.0, "weight": 1.0, "target": 5.0}}}}
+    free = fit(tmp_path, paths, rmse, variant="amm-cr", cfg=cfg)
+    shared = fit(tmp_path, paths, {**rmse, "antagonist_share_pct": lambda x: 5.0 + 20.0 * (x[:, 1] + 0.5)},
+                 variant="amm-cr", cfg=cfg)
+    assert free["optimum"]["coded"]["x_pQ"] == pytest.approx(1.0)
+    assert "antagonist_share_pct" in free["skipped_responses"]
+    assert shared["optimum"]["coded"]["x_pQ"] == pytest.approx(0.0, abs=0.01)
+    assert shared["optimum"]["predicted"]["antagonist_share_pct"] == pytest.approx(15.0, abs=0.2)
+
+
 class StandInOCP:
     """Mu = `mu` whatever p_Mu: p_Mu·Mu = mu·p_Mu."""
 
@@ -304,8 +367,8 @@ def test_one_iteration_on_the_studys_final_forster_design_lands_on_its_optimum(t
     coded = table.set_index("point_id").loc[to_solve["point_id"], ["x_pT", "x_pQ", "x_pMu"]].to_numpy()
     np.testing.assert_array_equal(coded, study.loc[to_solve["point_id"], ["x_pT", "x_pQ", "x_pMu"]].to_numpy())
     responses = to_solve.assign(status="Solve_Succeeded", success=True, wall_s=1.0, T=1.0, Q=1.0, Mu=1.0,
-                                objective=1.0,
-                                **{r: study.loc[to_solve["point_id"], r].to_numpy() for r in stage.MUSCLE_RESPONSES})
+                                objective=1.0, **dict.fromkeys(SHARING, 1.0),  # alike everywhere: left out
+                                **{r: study.loc[to_solve["point_id"], r].to_numpy() for r in stage.STUDY_RESPONSES})
     responses.to_csv(tmp_path / "responses.csv", index=False)
     observed = {**CFG, "desirability": {**CFG["desirability"], "responses": {
         r: {"low": None, "high": None, "shape": 1.0, "weight": 1.0} for r in stage.MUSCLE_RESPONSES}}}

@@ -318,8 +318,8 @@ def rsm_params(variant, parametrisation="weights"):
         from exomuscle.rsm.ratio import factors_of
 
         ratio = {"p_T": q["p_T"], "scales": {k: q["scales"][k] for k in responses_of(variant)},
-                 "targets": {k: q["targets"][k] for k in responses_of(variant)},
-                 "indifference_pct": {k: q["indifference_pct"][k] for k in responses_of(variant)},
+                 "targets": {k: q["targets"].get(k) for k in responses_of(variant)},
+                 "indifference_pct": {k: q["indifference_pct"].get(k) for k in responses_of(variant)},
                  "limits": {f: q["limits"][f] for f in factors_of(variant)},
                  "narrow_to_decades": q["narrow_to_decades"], "levels": q["levels"]}  # step 2 starts on them
         if variant == vocab.ARM_ONLY:
@@ -331,6 +331,13 @@ def rsm_params(variant, parametrisation="weights"):
     if variant == vocab.ARM_ONLY:
         return dict(common, step1=r["step1"])
     return dict(common, step2={k: r["step2"][k] for k in ("design",)})
+
+
+def rsm_targets(variant, parametrisation):
+    """Each response's target, against which the verification also judges a prediction (rsm.stage.agreement)."""
+    from exomuscle.rsm.stage import response_targets
+
+    return response_targets(variant, rsm_params(variant, parametrisation), parametrisation)
 
 
 def rsm_design_inputs(wildcards, parametrisation):
@@ -672,6 +679,7 @@ def summary_sources():
         s["ga_pareto"] = f"{GA}/pareto_vs_thesis.csv"
     if FORCES["enabled"]:
         s["tasks"] = f"{TASKS_DIR}/summary.csv"
+        s["task_checks"] = f"{TASKS_DIR}/checks.csv"
     if exo_in_all():
         s["exo_fit"] = f"{EXO_DIR}/loop_closure.csv"
     if exo_validation_in_all():

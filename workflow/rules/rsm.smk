@@ -159,6 +159,7 @@ rule rsm_summary:
         r2_vs_thesis=f"{RSM}/weights/{{variant}}/final_r2_vs_thesis.csv",
     params:
         parametrisation="weights",
+        targets=lambda w: rsm_targets(w.variant, "weights"),
     wildcard_constraints:
         variant=vocab.wildcard(vocab.VARIANTS),
     log:
@@ -184,6 +185,7 @@ use rule rsm_summary as rsm_ratio_summary with:
         verification=f"{RSM}/ratio/{{variant}}/verification.csv",
     params:
         parametrisation="ratio",
+        targets=lambda w: rsm_targets(w.variant, "ratio"),
     log:
         f"logs/{STUDY}/rsm/ratio/{{variant}}_summary.log",
     benchmark:

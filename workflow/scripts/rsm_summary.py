@@ -7,7 +7,7 @@ from exomuscle.rsm.stage import final_beside_thesis, summarise  # noqa: E402
 
 i, o = snakemake.input, snakemake.output
 summarise(list(i.decisions), i.get("verification"), snakemake.wildcards.variant, o.final, o.history,
-          o.verification, i.get("pmu_bound"), snakemake.params.parametrisation)
+          o.verification, i.get("pmu_bound"), snakemake.params.parametrisation, snakemake.params.targets)
 if "design_vs_thesis" in o.keys():
     final_beside_thesis(snakemake.wildcards.variant, i.fit, o.design_vs_thesis, o.coefficients_vs_thesis,
                         o.r2_vs_thesis)

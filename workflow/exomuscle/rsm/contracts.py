@@ -38,6 +38,7 @@ from exomuscle.core.io import write_text_atomic
 
 Bounds = tuple[float, float]
 WeightSpace = dict[str, Bounds]
+SIMILAR_RSD_PCT = 10.0  # the study: predicted and solved responses are similar below 10 % RSD
 
 
 # --- checking what a file holds ----------------------------------------------------------------------------
@@ -418,8 +419,9 @@ class Verification:
 class Final(_Contract):
     """A search's outcome (final.json): its last decision's space, optimum and reason, the solves it took; for
     step 2 the p_Mu bound and its solves; when it ended with an optimum, the verification solve and the RSD
-    (%, Eq. 4.15) of predicted against solved per response ({} when the verification failed). The ratio
-    parametrisation's also names it."""
+    (%, Eq. 4.15) of predicted against solved per response ({} when the verification failed), and whether each
+    agrees (`similar`: within 10 % RSD, or both at or below its target; files without it: the RSD alone). The
+    ratio parametrisation's also names it."""
     variant: str
     iterations: int
     converged: bool
@@ -434,6 +436,16 @@ class Final(_Contract):
     verification: Verification | None = None
     rsd_pct: dict[str, float | None] | None = None
     parametrisation: str = "weights"
+    similar: dict[str, bool] | None = None
+
+    @property
+    def verified(self) -> bool:
+        """The verification solve succeeded and its every predicted response agrees with the solve."""
+        if not (self.verification and self.verification.success and self.rsd_pct):
+            return False
+        agreed = self.similar if self.similar is not None else {
+            r: v is not None and v < SIMILAR_RSD_PCT for r, v in self.rsd_pct.items()}
+        return all(agreed.values())
 
     def __post_init__(self):
         if (self.p_Mu_upper_bound is None) != (self.n_solves_bound_search is None):
@@ -450,6 +462,8 @@ class Final(_Contract):
             out.update(p_Mu_upper_bound=self.p_Mu_upper_bound, n_solves_bound_search=self.n_solves_bound_search)
         if self.verification is not None:
             out.update(verification=self.verification.to_json(), rsd_pct=self.rsd_pct)
+            if self.similar is not None:
+                out["similar"] = self.similar
         if self.parametrisation != "weights":
             out["parametrisation"] = self.parametrisation
         return out
@@ -465,7 +479,8 @@ class Final(_Contract):
         verification = {}
         if d.get("verification") is not None:
             verification = {"verification": _get(d, at, "verification", Verification.from_json),
-                            "rsd_pct": _get(d, at, "rsd_pct", _mapping(_nullable(_number)))}
+                            "rsd_pct": _get(d, at, "rsd_pct", _mapping(_nullable(_number))),
+                            "similar": _optional(d, at, "similar", _mapping(_bool))}
         return cls(variant=_get(d, at, "variant", _str), iterations=_get(d, at, "iterations", _int),
                    converged=_get(d, at, "converged", _bool), reason=_get(d, at, "reason", _str),
                    final_space=_get(d, at, "final_space", _space),

@@ -27,17 +27,21 @@ import pandas as pd
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.resources import resource
+from exomuscle.muscles import sharing
 from exomuscle.rsm import doe, ratio, thesis
 from exomuscle.rsm import surface as rsm
-from exomuscle.rsm.contracts import Decision, Final, Optimum, PmuBound, Space, Verification
+from exomuscle.rsm.contracts import SIMILAR_RSD_PCT, Decision, Final, Optimum, PmuBound, Space, Verification
 
 log = logging.getLogger(__name__)
 STEP1_VARIANT = "aom"
 RESPONSES = {"aom": ("rmse_traj_mm", "iter")}
-MUSCLE_RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")
-SIMILAR_RSD_PCT = 10.0  # the study: predicted and solved responses are similar below 10 % RSD
+STUDY_RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")  # step 2's in the study (Tables 4.7-4.12)
+#: Step 2 also judges the forces themselves: how they share the joints' torque (muscles.sharing), each response
+#: against the target config/README.md states (rsm.desirability.responses.<response>.target).
+MUSCLE_RESPONSES = (*STUDY_RESPONSES, *sharing.RESPONSES)
 CONFIRM = "confirm"  # the kind of the ratio search's one-point iteration that checks an inside optimum
-SOLVE_COLUMNS = ["status", "success", "iter", "wall_s", "rmse_traj_mm", "rrmse_q_pct", "T", "Q", "Mu", "objective"]
+SOLVE_COLUMNS = ["status", "success", "iter", "wall_s", "rmse_traj_mm", "rrmse_q_pct", *sharing.RESPONSES,
+                 "T", "Q", "Mu", "objective"]
 WEIGHTS = "weights"  # the study's parametrisation
 #: The OCP designs of each parametrisation: <prefix>-it<i>, <prefix>-verify (and the study's rsm-bbd).
 OCP_DESIGN_PREFIX = {WEIGHTS: "rsm", ratio.NAME: "rsm-ratio"}
@@ -57,6 +61,25 @@ def factors_of(variant: str, parametrisation: str = WEIGHTS) -> tuple[str, ...]:
 
 def responses_of(variant: str) -> tuple[str, ...]:
     return RESPONSES.get(variant, MUSCLE_RESPONSES)
+
+
+def response_targets(variant: str, rsm_cfg: dict, parametrisation: str = WEIGHTS) -> dict[str, float | None]:
+    """Each response's good-enough value: rsm.desirability.responses.<response>.target, or in the ratio search
+    rsm.ratio.targets where it names one."""
+    targets = {r: rsm_cfg["desirability"]["responses"][r].get("target") for r in responses_of(variant)}
+    if parametrisation == ratio.NAME:
+        targets.update({r: v for r, v in rsm_cfg["ratio"]["targets"].items() if v is not None and r in targets})
+    return targets
+
+
+def agreement(predicted: float, solved: float, target: float | None) -> tuple[float, bool]:
+    """|RSD| (%) of a prediction against its solve (Eq. 4.15; a quadratic can predict below zero, which makes the
+    RSD negative) and whether the two agree: within the study's 10 %, or both at or below the response's target.
+    Where a response is as good as it needs to be its RSD measures noise: an antagonist share predicted at 0.3 %
+    and solved at 0.1 % is 100 % RSD, and the same verdict on the forces."""
+    spread = abs(rsm.rsd(predicted, solved))
+    both_met = target is not None and predicted <= target and solved <= target
+    return spread, bool(spread < SIMILAR_RSD_PCT or both_met)
 
 
 def design_kind(variant: str, rsm_cfg: dict, parametrisation: str = WEIGHTS) -> str:
@@ -376,7 +399,7 @@ def fit_iteration(design_csv: str, responses_csv: str, space_json: str, variant:
     table = kept
     by_ratio = space_info.parametrisation == ratio.NAME
     scales = rsm_cfg["ratio"]["scales"] if by_ratio else None
-    targets = rsm_cfg["ratio"]["targets"] if by_ratio else None
+    targets = response_targets(variant, rsm_cfg, space_info.parametrisation)
     indifference = rsm_cfg["ratio"].get("indifference_pct") if by_ratio else None
     fits, specs, skipped, chosen = fit_design(table, space, variant, rsm_cfg, out, scales, targets, indifference)
     coding = space_info.coding
@@ -448,16 +471,19 @@ def confirm_iteration(design_csv: str, responses_csv: str, variant: str, iterati
     previous decision planned. The decision repeats the previous fit's space, optimum and fit."""
     table, failed = solved_design(design_csv, responses_csv, out, reused_csv)
     point = table.iloc[0]
-    rsd_pct = {} if failed else {r: abs(rsm.rsd(p, float(point[r])))
+    targets = response_targets(variant, rsm_cfg, ratio.NAME)
+    checked = {} if failed else {r: agreement(p, float(point[r]), targets.get(r))
                                  for r, p in previous.optimum.predicted.items() if p is not None}
-    verified = not failed and all(v < SIMILAR_RSD_PCT for v in rsd_pct.values())
+    rsd_pct = {r: spread for r, (spread, _) in checked.items()}
+    verified = not failed and all(agree for _, agree in checked.values())
     last = iteration + 1 >= rsm_cfg["max_iterations"]
     shown = ", ".join(f"{r} {v:.2g} %" for r, v in rsd_pct.items())
     if verified:
         why = f"the optimum's prediction holds (RSD {shown}): the search has converged"
     else:
         why = (f"the confirmation solve did not converge ({next(iter(failed.values()))})" if failed else
-               f"the optimum's prediction misses (RSD {shown}; {SIMILAR_RSD_PCT:g} % allowed)")
+               f"the optimum's prediction misses (RSD {shown}; {SIMILAR_RSD_PCT:g} % allowed, or both at or "
+               f"below the response's target)")
         why += (f"; max_iterations ({rsm_cfg['max_iterations']}) reached before convergence" if last else
                 ": the space narrows around it, next iteration")
     fresh = to_solve(table)
@@ -490,9 +516,10 @@ def write_verification_design(decision_json: str, out_csv: str) -> None:
 
 def summarise(decision_jsons: list[str], verification_csv: str | None, variant: str, out_json: str,
               history_csv: str, verification_out: str, pmu_bound_json: str | None = None,
-              parametrisation: str = WEIGHTS) -> dict:
+              parametrisation: str = WEIGHTS, targets: dict[str, float | None] | None = None) -> dict:
     """final.json (final space, optimum, RSD of the verification), history.csv (one row per iteration) and
-    verification.csv (predicted beside solved, as Tables 4.4 and 4.12). Returns final.json's JSON mapping.
+    verification.csv (predicted beside solved, as Tables 4.4 and 4.12; `similar` within 10 % RSD or both at or
+    below the response's `targets`: see agreement). Returns final.json's JSON mapping.
 
     A ratio search that ends on a confirmation (kind "confirm") has solved its optimum already: that solve, in
     the confirmation's fit/design_responses.csv, is the verification, and `verification_csv` is not given."""
@@ -524,7 +551,7 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
     write_table_csv(history_csv, pd.DataFrame(rows))
     bound = PmuBound.read(pmu_bound_json) if pmu_bound_json else None
     n_solves = int(sum(d.n_solved for d in decisions))
-    verification, rsd_pct, ver_rows = None, None, []
+    verification, rsd_pct, similar, ver_rows = None, None, None, []
     if verification_csv and last.optimum:
         solved = pd.read_csv(verification_csv).iloc[0]
         success = bool(solved["success"])
@@ -536,19 +563,20 @@ def summarise(decision_jsons: list[str], verification_csv: str | None, variant: 
             log.error("%s: the verification solve failed (%s)", variant, verification.status)
         for r, predicted in (last.optimum.predicted.items() if verification.success else ()):
             value = float(solved[r])
-            # |RSD|: a quadratic model can predict below zero, which makes Eq. 4.15 negative
-            spread = abs(rsm.rsd(predicted, value))
-            ver_rows.append({"response": r, "predicted": predicted, "solved": value, "rsd_pct": spread,
-                             "similar": bool(spread < SIMILAR_RSD_PCT)})
+            target = (targets or {}).get(r)
+            spread, agree = agreement(predicted, value, target)
+            ver_rows.append({"response": r, "predicted": predicted, "solved": value, "target": target,
+                             "rsd_pct": spread, "similar": agree})
         rsd_pct = {row["response"]: row["rsd_pct"] for row in ver_rows}
-    write_table_csv(verification_out, pd.DataFrame(ver_rows, columns=["response", "predicted", "solved", "rsd_pct",
-                                                                      "similar"]))
+        similar = {row["response"]: row["similar"] for row in ver_rows}
+    write_table_csv(verification_out, pd.DataFrame(ver_rows, columns=["response", "predicted", "solved", "target",
+                                                                      "rsd_pct", "similar"]))
     final = Final(variant=variant, iterations=len(decisions), converged=last.converged, reason=last.reason,
                   final_space=last.space, optimum=last.optimum, lowest_pQ_Q=last.lowest_pQ_Q, n_solves=n_solves,
                   solve_wall_s=float(sum(d.solve_wall_s for d in decisions)),
                   p_Mu_upper_bound=bound.p_Mu_upper if bound else None,
                   n_solves_bound_search=bound.n_solves if bound else None, verification=verification,
-                  rsd_pct=rsd_pct, parametrisation=parametrisation)
+                  rsd_pct=rsd_pct, parametrisation=parametrisation, similar=similar)
     final.write(out_json)
     return final.to_json()
 
@@ -682,7 +710,7 @@ def _optimum_columns(desirability: float, actual: dict, coded: dict, predicted: 
 
 # --- the calibrated weights beside the study's -------------------------------------------------------------
 OPTIMAL_WEIGHT_COLUMNS = ["model", "cost", "p_T", "p_Q", "p_Mu", "desirability", "rsd_rmse_traj_pct", "rsd_iter_pct",
-                          "rsd_rrmse_q_pct"]
+                          "rsd_rrmse_q_pct", *(f"rsd_{r}_pct" for r in sharing.RESPONSES), "verified"]
 
 
 def optimal_weights(final_jsons: dict[str, str], study: str, out_csv: str, vs_thesis_csv: str) -> pd.DataFrame:
@@ -701,6 +729,7 @@ def optimal_weights(final_jsons: dict[str, str], study: str, out_csv: str, vs_th
         row = {"model": model, "cost": cost, "p_T": w.get("p_T"), "p_Q": w.get("p_Q"), "p_Mu": w["p_Mu"],
                "desirability": opt.desirability if opt else None, "rsd_rmse_traj_pct": rsd.get("rmse_traj_mm"),
                "rsd_iter_pct": rsd.get("iter"), "rsd_rrmse_q_pct": rsd.get("rrmse_q_pct"),
+               **{f"rsd_{r}_pct": rsd.get(r) for r in sharing.RESPONSES}, "verified": final.verified,
                "converged": final.converged, "iterations": final.iterations, "n_solves": final.n_solves,
                "study": study}
         rows.append(row)
@@ -714,7 +743,7 @@ def optimal_weights(final_jsons: dict[str, str], study: str, out_csv: str, vs_th
             pair[f"{f}_space"] = None if lo_hi is None else f"[{lo_hi[0]:.3g}, {lo_hi[1]:.3g}]"
             pair[f"thesis_{f}_space"] = None if pd.isna(t[f"{f}_low"]) else f"[{t[f'{f}_low']:.3g}, {t[f'{f}_high']:.3g}]"
         pair["p_Mu_upper_bound"], pair["thesis_p_Mu_upper_bound"] = final.p_Mu_upper_bound, t["p_Mu_upper_bound"]
-        for r in MUSCLE_RESPONSES:
+        for r in STUDY_RESPONSES:
             pair[f"predicted_{r}"] = predicted.get(r)
             pair[f"thesis_predicted_{r}"] = t[f"predicted_{r}"]
             key = {"rmse_traj_mm": "rmse_traj", "iter": "iter", "rrmse_q_pct": "rrmse_q"}[r]
@@ -754,8 +783,7 @@ def compare_parametrisations(runs: list[dict], out_csv: str) -> pd.DataFrame:
         success = bool(final.verification and final.verification.success)
         row["verification_status"] = final.verification.status if final.verification else None
         row["not_compared"] = ", ".join(resp for resp in responses_of(run["variant"]) if resp not in compared)
-        row["verified"] = bool(success and compared and all(ver.loc[c, "rsd_pct"] < SIMILAR_RSD_PCT
-                                                             for c in compared))
+        row["verified"] = bool(success and compared and final.verified)
         row["n_solves"] = final.n_solves
         row["n_solves_bound_search"] = final.n_solves_bound_search
         row["solve_wall_s"] = final.solve_wall_s + (final.verification.wall_s if final.verification else 0.0)

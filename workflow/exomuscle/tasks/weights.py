@@ -40,7 +40,7 @@ def resolve(choice: str, variant: str, study_weights: dict | None = None, optima
             raise ValueError(f"{ratio_final_json}: the ratio calibration of {variant} has no optimum "
                              f"({final.reason})")
         return ({k: float(final.optimum.ocp_weights.get(k) or 0.0) for k in WEIGHTS},
-                f"the ratio calibration's optimum ({ratio_final_json}, verified: {_verified(final)})")
+                f"the ratio calibration's optimum ({ratio_final_json}, verified: {final.verified})")
     raise ValueError(f"forces.weights must be one of {', '.join(CHOICES)}, got {choice!r}")
 
 
@@ -58,7 +58,3 @@ def _from_optimal_weights(path: str, variant: str) -> tuple[dict[str, float], st
     return ({k: float(row[k]) if pd.notna(row[k]) else 0.0 for k in WEIGHTS},
             f"the calibration's optimum ({Path(path).as_posix()}, converged: {bool(row['converged'])})")
 
-
-def _verified(final: Final) -> bool:
-    return bool(final.verification and final.verification.success and final.rsd_pct
-                and all(v < 10.0 for v in final.rsd_pct.values()))

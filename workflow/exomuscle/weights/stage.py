@@ -47,7 +47,7 @@ def rsm_row(method: str, final_json: str | Path, verification_csv: str | Path) -
         solved = {**final.verification.responses, **solved}
     spread = dict(zip(verification["response"], verification["rsd_pct"]))
     ok = final.verification is not None and final.verification.success and len(verification) > 0
-    verified = bool(ok and all(abs(v) < SIMILAR_RSD_PCT for v in spread.values()))
+    verified = bool(ok and final.verified)
     return {**row, **{w: weights.get(w) for w in ("p_T", "p_Q", "p_Mu")}, **{r: solved.get(r) for r in RESPONSES},
             **{RSD[r]: spread.get(r) for r in RESPONSES}, "verified": verified,
             "note": "" if ok else "the verification solve failed"}
