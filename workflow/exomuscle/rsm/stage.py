@@ -599,8 +599,9 @@ def final_beside_thesis(variant: str, fit_dir: str, design_out: str, coefficient
     keys = [*factors, "replicate"]
     ours["replicate"] = ours.groupby(factors).cumcount()
     study["replicate"] = study.groupby(factors).cumcount()
-    study = study[[*keys, "run", *factors_of(variant), *responses]].rename(
-        columns={c: f"thesis_{c}" for c in ["run", *factors_of(variant), *responses]})
+    reported = [r for r in responses if r in study]  # the study has none of the sharing responses
+    study = study[[*keys, "run", *factors_of(variant), *reported]].rename(
+        columns={c: f"thesis_{c}" for c in ["run", *factors_of(variant), *reported]})
     merged = ours[["run", "type", *keys, *factors_of(variant), *responses]].merge(study, on=keys, how="outer")
     write_table_csv(design_out, merged.drop(columns="replicate").sort_values("run"))
     coefficients = pd.read_csv(fit / "coefficients.csv").merge(
