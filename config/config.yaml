@@ -129,7 +129,7 @@ plausibility:                     # stated checks every functional-task solve mu
 
 forces:
   enabled: true
-  weights: calibration
+  weights: ratio
   variants: [aom, amm-cr, amm-fo, amm-wen]
 
 emg:

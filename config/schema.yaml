@@ -781,10 +781,10 @@ properties:
         type: boolean
         default: true
       weights:
-        description: "Where the weights come from: calibration (the calibration's optimum, results/rsm/<study>/optimal_weights.csv, as the study did), ratio (the optimum of the calibration over weight ratios, rsm.parametrisation must list ratio), study (the study's Table 4.13, ocp.study_weights). Recorded in every solve's stats.json."
+        description: "Where the weights come from: calibration (the calibration's optimum, results/rsm/<study>/optimal_weights.csv, as the study did), ratio (the optimum of the calibration over weight ratios, rsm.parametrisation must list ratio; the default, the calibration whose optimum verifies), study (the study's Table 4.13, ocp.study_weights). Recorded in every solve's stats.json."
         type: string
         enum: [calibration, ratio, study]
-        default: calibration
+        default: ratio
       variants:
         description: The variants solved per task (the arm-only model is the torque reference; with weights calibration or ratio, each must be calibrated, i.e. aom or a cost of rsm.step2.costs).
         type: array
