@@ -190,7 +190,7 @@ ga:
     hv_reference: null
 
 moco:
-  enabled: false
+  enabled: true
   task: efe
   variant: amm-cr
   mesh_intervals: 50

@@ -1081,9 +1081,9 @@ properties:
     default: {}
     properties:
       enabled:
-        description: Put the comparison in the default target (rule all). Off by default; it needs OpenSim 4.6 with Moco, and its answer depends on IPOPT settings it does not own (config/README.md).
+        description: Put the comparison in the default target (rule all), as by default (OpenSim 4.6 with Moco is pinned); a study whose `tasks` lack `task` must turn it off.
         type: boolean
-        default: false
+        default: true
       task:
         $ref: "#/$defs/task"
         description: The task whose identified motion both solve (it must be one of `tasks`).

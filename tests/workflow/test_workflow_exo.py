@@ -8,7 +8,7 @@ import pytest
 from workflow_copy import planned, run_tiny
 
 pytestmark = pytest.mark.slow
-TINY = {"study": "tinyexo", "tasks": ["es"],
+TINY = {"study": "tinyexo", "tasks": ["es"], "moco": {"enabled": False},  # Moco's task is E.FE
         "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2}}}
 
 

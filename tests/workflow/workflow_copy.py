@@ -78,7 +78,7 @@ def run_tiny(work: Path, config: dict, target: str) -> Path:
 
 # ES with Crowninshield's cost at the study's weights, the device customised on 3 frames; the sweep moves the elbow
 # axis 20 mm and 10°
-EXO_TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6},
+EXO_TINY = {"study": "tinyexoval", "tasks": ["es"], "ocp": {"n_intervals": 6}, "moco": {"enabled": False},
             "forces": {"weights": "study", "variants": ["amm-cr"]},
             "exo": {"tasks": ["es"], "customisation": {"frames_per_task": 3}, "figure": {"frames_per_task": 2},
                     "validation": {"enabled": True, "costs": ["cr"], "codegen": False},

@@ -1,11 +1,12 @@
 # Cross-check with OpenSim Moco (beyond the study): MocoInverse on the exported model with the task's identified
 # kinematics prescribed and its muscles made ideal force generators, beside our solve of the same motion
-# (config moco; exomuscle.moco). Out of the default target unless moco.enabled: it needs OpenSim 4.6 with Moco,
-# and its answer hangs on IPOPT settings (config/README.md); `snakemake moco` builds it.
+# (config moco; exomuscle.moco). In the default target while moco.enabled (the default: OpenSim 4.6 with Moco is
+# pinned); `snakemake moco` builds it alone.
 # MOCO, MOCO_DIR and moco_outputs() are in common.smk (rule all reads them). A study without moco.task can still
 # run everything else; `snakemake moco` then stops at the task's missing kinematics.
 if MOCO["enabled"] and MOCO["task"] not in TASKS:
-    raise ValueError(f"moco.task: {MOCO['task']!r} is not one of tasks ({', '.join(TASKS)})")
+    raise ValueError(f"moco.task: {MOCO['task']!r} is not one of tasks ({', '.join(TASKS)}); set moco.task to one "
+                     "of them, or moco.enabled: false")
 
 
 rule moco_inverse:
