@@ -125,3 +125,24 @@ def test_overview_counts(artifacts):
     ov = document.overview(table).set_index(["item", "what"])
     assert ov.loc[("Table 3.2", "musculotendon length against Holzbaur's model"), "agree"] == 2
     assert ov.loc[("Table 4.4", "OCP solved at the study's optimal weights"), ["numbers", "agree"]].tolist() == [2, 1]
+
+
+def test_the_moco_verdict_names_each_muscle_beyond_the_criterion():
+    """Two muscles at 0.5 and 2.3 % of F_max: one beyond 2 %, named with its figure; the shoulder's residual
+    shares of both solvers beside each other, the elbow's reserve left to the table."""
+    from exomuscle.summary.document import moco_lines
+
+    def row(section, item, quantity, ours="", moco="", value=""):
+        return {"section": section, "item": item, "quantity": quantity, "unit": "", "ours": ours, "moco": moco,
+                "value": value}
+
+    table = pd.DataFrame([row("muscle", "BIClong", "rms_difference_over_fmax", value=2.3),
+                          row("muscle", "BRA", "rms_difference_over_fmax", value=0.5),
+                          row("elbow_flexion", "residual", "share_at_peak", 0.2, 0.1),
+                          row("shoulder_flexion", "residual", "share_at_peak", 79.4, 81.0)])
+    line = moco_lines(table)[0]
+    assert "1 of 2 muscles beyond 2 % of F_max" in line and "BIClong 2.30 %" in line and "BRA" not in line
+    assert "shoulder_flexion: residual at the peak 79 % ours, 81 % Moco's" in line and "elbow_flexion" not in line
+    table.loc[0, "value"] = 1.9
+    assert "every muscle within 2 % of F_max (RMS) of Moco's, the largest BIClong 1.90 %" in moco_lines(table)[0]
+    assert moco_lines(None) == []

@@ -680,6 +680,8 @@ def summary_sources():
     if FORCES["enabled"]:
         s["tasks"] = f"{TASKS_DIR}/summary.csv"
         s["task_checks"] = f"{TASKS_DIR}/checks.csv"
+    if MOCO["enabled"]:
+        s["moco"] = moco_outputs()[0]
     if exo_in_all():
         s["exo_fit"] = f"{EXO_DIR}/loop_closure.csv"
     if exo_validation_in_all():

@@ -79,10 +79,37 @@ def plausibility_lines(checks: pd.DataFrame | None) -> list[str]:
     return lines + [""]
 
 
+#: The cross-check's criterion: our forces within this RMS difference of Moco's, in % of F_max, for every muscle.
+MOCO_AGREEMENT_PCT = 2.0
+
+
+def moco_lines(moco: pd.DataFrame | None) -> list[str]:
+    """OpenSim Moco's MocoInverse on the same motion (results/tasks/<study>/moco_comparison.csv): each muscle's RMS
+    difference from ours over its F_max, against MOCO_AGREEMENT_PCT, and the muscles' share of the residual
+    coordinates' torque in both."""
+    if moco is None or not len(moco):
+        return []
+    rows = moco[(moco["section"] == "muscle") & (moco["quantity"] == "rms_difference_over_fmax")]
+    diff = dict(zip(rows["item"], pd.to_numeric(rows["value"])))
+    worst = max(diff, key=diff.get)
+    over = [f"{m} {v:.2f} %" for m, v in diff.items() if v > MOCO_AGREEMENT_PCT]
+    verdict = (f"every muscle within {MOCO_AGREEMENT_PCT:g} % of F_max (RMS) of Moco's, the largest {worst} "
+               f"{diff[worst]:.2f} %" if not over else
+               f"{len(over)} of {len(diff)} muscles beyond {MOCO_AGREEMENT_PCT:g} % of F_max (RMS) of Moco's: "
+               + ", ".join(over))
+    shares = moco[(moco["item"] == "residual") & (moco["quantity"] == "share_at_peak")
+                  & (moco["section"] != "elbow_flexion")]
+    said = "; ".join(f"{r.section}: residual at the peak {float(r.ours):.0f} % ours, {float(r.moco):.0f} % Moco's"
+                     for r in shares.itertuples(index=False))
+    return [f"OpenSim Moco's MocoInverse on the same motion (results/tasks/<study>/moco_comparison.csv): {verdict}"
+            + (f"; {said}." if said else "."), ""]
+
+
 def markdown(rows: pd.DataFrame, figures: list[Figure], study: str, sources: dict[str, str], folder: str,
-             checks: pd.DataFrame | None = None) -> str:
+             checks: pd.DataFrame | None = None, moco: pd.DataFrame | None = None) -> str:
     """`folder`: where the Markdown file is written (its figure links are relative to it); `checks`: the
-    functional tasks' plausibility checks (their failures are listed after the overview)."""
+    functional tasks' plausibility checks (their failures are listed after the overview), `moco` the Moco
+    cross-check's table (its verdict follows)."""
     ov = overview(rows)
     lines = [f"# Reproduction summary: study `{study}`", "",
              "Every number of the study this pipeline reproduces, beside ours. A number agrees when it is within 10 % "
@@ -95,7 +122,8 @@ def markdown(rows: pd.DataFrame, figures: list[Figure], study: str, sources: dic
         largest = "" if r.largest_difference_pct is None else f"{r.largest_difference_pct:.3g} %"
         lines.append(f"| {r.chapter} | {r.item} | {r.what} | {r.numbers} | {r.agree} | {largest} | "
                      f"{'; '.join(r.reasons)} |")
-    lines += ["", *plausibility_lines(checks), "Sources: " + ", ".join(f"`{p}`" for p in sources.values()), ""]
+    lines += ["", *plausibility_lines(checks), *moco_lines(moco),
+              "Sources: " + ", ".join(f"`{p}`" for p in sources.values()), ""]
     for chapter, title in CHAPTERS.items():
         g = rows[rows["chapter"] == chapter]
         figs = [f for f in figures if f.chapter == chapter]
@@ -127,9 +155,9 @@ def _csv_table(header: list[str], body: list[list[str]], title: str = "") -> lis
 
 
 def restructuredtext(rows: pd.DataFrame, figures: list[Figure], study: str, linkable: set[str],
-                     checks: pd.DataFrame | None = None) -> str:
+                     checks: pd.DataFrame | None = None, moco: pd.DataFrame | None = None) -> str:
     """The report's landing page. `linkable` are the figure file names the report holds once (Snakemake links a
-    result by its file name: `name.png`_ opens it); `checks` as for `markdown`."""
+    result by its file name: `name.png`_ opens it); `checks` and `moco` as for `markdown`."""
     ov = overview(rows)
     title = f"Reproduction summary: study {study}"
     lines = [title, "=" * len(title), "",
@@ -141,7 +169,7 @@ def restructuredtext(rows: pd.DataFrame, figures: list[Figure], study: str, link
             for r in ov.itertuples(index=False)]
     lines += _csv_table(["chapter", "item", "what", "numbers", "agree", "largest difference",
                          "why the others differ"], body, "The study's tables beside ours")
-    lines += [line.replace("{", "(").replace("}", ")") for line in plausibility_lines(checks)]
+    lines += [line.replace("{", "(").replace("}", ")") for line in [*plausibility_lines(checks), *moco_lines(moco)]]
     for chapter, heading in CHAPTERS.items():
         g = rows[rows["chapter"] == chapter]
         figs = [f for f in figures if f.chapter == chapter]

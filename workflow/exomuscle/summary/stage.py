@@ -3,7 +3,8 @@ report's landing page (landing.rst), summary.md and summary.csv. Callable by key
 
 Which comparisons appear follows from which stage artifacts are given (`sources`: name -> path; a stage that
 is not part of the run is simply absent): the summary never runs anything itself. `task_checks`, the functional
-tasks' plausibility checks, is no comparison with the study: its failures are listed after the overview.
+tasks' plausibility checks, and `moco`, the OpenSim Moco cross-check, are no comparisons with the study: the checks'
+failures and Moco's verdict are listed after the overview.
 """
 from __future__ import annotations
 
@@ -66,11 +67,12 @@ def write_summary(study: str, sources: dict[str, str], muscles_variant: str, cos
         log.warning("%d differences have no reason recorded: %s", len(unexplained),
                     sorted(set(unexplained["item"] + " " + unexplained["quantity"])))
     checks = pd.read_csv(sources["task_checks"]) if "task_checks" in sources else None
+    moco = pd.read_csv(sources["moco"]) if "moco" in sources else None
     write_table_csv(summary_csv, table)
     write_text_atomic(summary_md, document.markdown(table, figs, study, sources,
-                                                       str(Path(summary_md).parent), checks))
+                                                       str(Path(summary_md).parent), checks, moco))
     write_text_atomic(landing_rst, document.restructuredtext(table, figs, study, {n for n, k in names.items() if k == 1},
-                                                             checks))
+                                                             checks, moco))
     log.info("summary: %d numbers of %d items, %d agree", int(table["agrees"].notna().sum()),
              table["item"].nunique(), int((table["agrees"] == True).sum()))  # noqa: E712
     return table
