@@ -1,5 +1,5 @@
 """The Moco cross-check end to end on a tiny config (snakemake moco): MocoInverse in its own interpreter on the
-tiny study's E.FE, our AMM-Cr solve at the study's weights, and the comparison table; out of rule all by default,
+tiny study's E.FE, our AMM-Cr solve at the study's weights, and the comparison table; in rule all unless moco.enabled is false,
 and a change of its tolerance reruns MocoInverse and the table only."""
 import importlib.util
 from pathlib import Path
@@ -36,8 +36,11 @@ def test_the_table_compares_every_muscle_and_both_solvers(run):
     assert (run / "results" / "moco" / "tinymoco" / "efe" / "solution.sto").exists()
 
 
-def test_out_of_rule_all_and_exact_reruns(run):
-    assert "moco_inverse" not in job_counts(snakemake(run, "-n", "--configfile", "tiny.yaml", "--forceall"))
+def test_in_rule_all_unless_disabled_and_exact_reruns(run):
+    assert job_counts(snakemake(run, "-n", "--configfile", "tiny.yaml", "--forceall"))["moco_inverse"] == 1
+    (run / "off.yaml").write_text(yaml.safe_dump({"moco": {"enabled": False}}))
+    assert "moco_inverse" not in job_counts(snakemake(run, "-n", "--configfile", "tiny.yaml", "off.yaml",
+                                                      "--forceall"))
     (run / "override.yaml").write_text(yaml.safe_dump({"moco": {"convergence_tolerance": 1e-4}}))
     planned = job_counts(snakemake(run, "moco", "-n", "--configfile", "tiny.yaml", "override.yaml"))
     assert planned == {"moco_inverse": 1, "moco_comparison": 1, "moco": 1}
