@@ -1,6 +1,6 @@
 """The Moco cross-check end to end on a tiny config (snakemake moco): MocoInverse in its own interpreter on the
-tiny study's E.FE, our AMM-Cr solve at the study's weights, and the comparison table; in rule all unless moco.enabled is false,
-and a change of its tolerance reruns MocoInverse and the table only."""
+tiny study's E.FE, our AMM-Cr solve at the study's weights, and the comparison table; in rule all unless
+moco.enabled is false, and a change of its tolerance reruns MocoInverse and the table only."""
 import importlib.util
 from pathlib import Path
 
