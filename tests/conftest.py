@@ -56,6 +56,15 @@ def efe_data(model, sym):
     return TaskData(t, q, qd, qdd, tau, np.tile(gravity, (t.size, 1)), model.coordinate_names)
 
 
+def torque_term_held(ocp, held: dict[str, float]) -> tuple[float, float]:
+    """(the torque term Q, the motion's duration) with Q_H held at `held` (coordinate -> N·m) and 0 elsewhere."""
+    names, traj = list(ocp.problem.coordinates), ocp.unpack(ocp.initial_guess())
+    traj.controls["Q_H"][:] = 0.0
+    for name, value in held.items():
+        traj.controls["Q_H"][names.index(name)] = value
+    return ocp.term_values(ocp.pack(traj))["Q"], ocp.grid.t_nodes[-1] - ocp.grid.t_nodes[0]
+
+
 def random_configuration(model, rng):
     """A random q well inside the joint limits."""
     lo, hi = model.lower, model.upper

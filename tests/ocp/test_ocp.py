@@ -8,6 +8,7 @@ import pytest
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.ocp.costs import smooth_cbrt
 from exomuscle.ocp.results import responses
+from conftest import torque_term_held
 from exomuscle.ocp.study_models import OCPSettings, prepare_ocp
 from scipy.optimize import minimize
 
@@ -129,13 +130,9 @@ def test_torque_weights_price_only_the_coordinates_they_name(model, efe_data):
     settings = OCPSettings(model="aom", n_intervals=4, codegen=False,
                            torque_weights={"elbow_flexion": 0.0, "shoulder_flexion": 4.0})
     ocp = prepare_ocp(model, efe_data, settings)
-    names, traj = list(ocp.problem.coordinates), ocp.unpack(ocp.initial_guess())
     c = 1.5
-    traj.controls["Q_H"][:] = 0.0
-    for name, value in (("elbow_flexion", c), ("shoulder_flexion", c), ("wrist_flexion", 2 * c)):
-        traj.controls["Q_H"][names.index(name)] = value
-    duration = ocp.grid.t_nodes[-1] - ocp.grid.t_nodes[0]
-    assert ocp.term_values(ocp.pack(traj))["Q"] == pytest.approx(8 * c**2 * duration, rel=1e-12)
+    q, duration = torque_term_held(ocp, {"elbow_flexion": c, "shoulder_flexion": c, "wrist_flexion": 2 * c})
+    assert q == pytest.approx(8 * c**2 * duration, rel=1e-12)
     with pytest.raises(KeyError, match=r"torque_weights: \['elbow'\] are not coordinates"):
         prepare_ocp(model, efe_data, OCPSettings(model="aom", n_intervals=4, codegen=False,
                                                  torque_weights={"elbow": 0.0}))

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from exomuscle.ocp.costs import crowninshield, forster
 from exomuscle.ocp.pricing import Pricing
+from conftest import torque_term_held
 from exomuscle.ocp.study_models import OCPSettings, StudyModel, prepare_ocp
 
 NAMES = ("shoulder_flexion", "elbow_flexion", "wrist_flexion")
@@ -52,14 +53,9 @@ def test_the_torque_term_is_the_sum_of_squared_torques_over_their_optimal_torque
     pricing = Pricing(pricing="optimal_force", reserve_nm=0.05, residual_nm=2.0, coordinates={"wrist_flexion": 4.0})
     ocp = prepare_ocp(model, efe_data, OCPSettings(model="amm", cost="fo", n_intervals=4, codegen=False,
                                                    pricing=pricing))
-    names, traj = list(ocp.problem.coordinates), ocp.unpack(ocp.initial_guess())
     c = 1.5
-    traj.controls["Q_H"][:] = 0.0
-    for name, value in (("elbow_flexion", c), ("shoulder_flexion", c), ("wrist_flexion", 2 * c)):
-        traj.controls["Q_H"][names.index(name)] = value
-    duration = ocp.grid.t_nodes[-1] - ocp.grid.t_nodes[0]
-    expected = ((c / 0.05) ** 2 + (c / 2) ** 2 + (2 * c / 4) ** 2) * duration
-    assert ocp.term_values(ocp.pack(traj))["Q"] == pytest.approx(expected, rel=1e-12)
+    q, duration = torque_term_held(ocp, {"elbow_flexion": c, "shoulder_flexion": c, "wrist_flexion": 2 * c})
+    assert q == pytest.approx(((c / 0.05) ** 2 + (c / 2) ** 2 + (2 * c / 4) ** 2) * duration, rel=1e-12)
     assert ocp.problem.info["generalised_forces"]["elbow_flexion"] == {"role": "reserve", "optimal_force_nm": 0.05}
 
 

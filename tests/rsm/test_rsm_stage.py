@@ -168,16 +168,23 @@ def test_a_constant_response_is_left_out_of_the_desirability(tmp_path):
     assert "iter" in d["skipped_responses"] and set(d["optimum"]["predicted"]) == {"rmse_traj_mm"}
 
 
-def test_summary_and_verification_rsd(tmp_path):
+def verification_at_the_optimum(tmp_path, **solved) -> str:
+    """An aom design whose fit has its optimum at coded (0.3, -0.4), RMSE_traj 0.5 and iter 20 predicted there,
+    and the verification solve of that optimum with the responses `solved` (v.csv, its path)."""
     _, paths = designed(tmp_path)
     fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
                           "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
     stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "verify.csv"))
     point = pd.read_csv(tmp_path / "verify.csv")
     assert len(point) == 1 and point["p_Mu"].iloc[0] == 0
-    verification = point.assign(status="Solve_Succeeded", success=True, wall_s=0.4, rmse_traj_mm=0.6, iter=20)
-    verification.to_csv(tmp_path / "verify_responses.csv", index=False)
-    final = stage.summarise([str(tmp_path / "decision.json")], str(tmp_path / "verify_responses.csv"), "aom",
+    point.assign(**solved).to_csv(tmp_path / "v.csv", index=False)
+    return str(tmp_path / "v.csv")
+
+
+def test_summary_and_verification_rsd(tmp_path):
+    solved = verification_at_the_optimum(tmp_path, status="Solve_Succeeded", success=True, wall_s=0.4,
+                                         rmse_traj_mm=0.6, iter=20)
+    final = stage.summarise([str(tmp_path / "decision.json")], solved, "aom",
                             str(tmp_path / "final.json"), str(tmp_path / "history.csv"), str(tmp_path / "ver.csv"))
     # Eq. 4.15: RSD of (predicted 0.5, solved 0.6) = std([0.5, 0.6], ddof=1) / 0.55
     assert final["rsd_pct"]["rmse_traj_mm"] == pytest.approx(100 * np.std([0.5, 0.6], ddof=1) / 0.55, rel=1e-3)
@@ -189,12 +196,8 @@ def test_summary_and_verification_rsd(tmp_path):
 def test_a_verification_agrees_within_ten_percent_or_where_both_meet_the_target(tmp_path):
     """The rmse prediction misses by 12 % RSD: the verification fails without a target, and holds with a 1 mm
     target that prediction (0.5) and solve (0.6) both meet; a target only one of them meets does not help."""
-    _, paths = designed(tmp_path)
-    fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
-                          "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
-    stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "verify.csv"))
-    pd.read_csv(tmp_path / "verify.csv").assign(status="Solve_Succeeded", success=True, wall_s=0.4,
-                                                 rmse_traj_mm=0.6, iter=20).to_csv(tmp_path / "v.csv", index=False)
+    verification_at_the_optimum(tmp_path, status="Solve_Succeeded", success=True, wall_s=0.4, rmse_traj_mm=0.6,
+                                iter=20)
     verdicts = {}
     for name, targets in (("none", None), ("met", {"rmse_traj_mm": 1.0}), ("missed", {"rmse_traj_mm": 0.55})):
         stage.summarise([str(tmp_path / "decision.json")], str(tmp_path / "v.csv"), "aom", str(tmp_path / "f.json"),
@@ -382,12 +385,8 @@ def test_one_iteration_on_the_studys_final_forster_design_lands_on_its_optimum(t
 
 
 def test_a_failed_verification_is_recorded_not_compared(tmp_path):
-    _, paths = designed(tmp_path)
-    fit(tmp_path, paths, {"rmse_traj_mm": lambda x: 0.5 + (x[:, 0] - 0.3) ** 2 + (x[:, 1] + 0.4) ** 2,
-                          "iter": lambda x: 20 + 5 * (x[:, 0] - 0.3) ** 2 + 5 * (x[:, 1] + 0.4) ** 2})
-    stage.write_verification_design(str(tmp_path / "decision.json"), str(tmp_path / "verify.csv"))
-    pd.read_csv(tmp_path / "verify.csv").assign(status="Restoration_Failed", success=False, wall_s=9.0,
-                                                 rmse_traj_mm=5.0, iter=3000).to_csv(tmp_path / "v.csv", index=False)
+    verification_at_the_optimum(tmp_path, status="Restoration_Failed", success=False, wall_s=9.0, rmse_traj_mm=5.0,
+                                iter=3000)
     final = stage.summarise([str(tmp_path / "decision.json")], str(tmp_path / "v.csv"), "aom",
                             str(tmp_path / "final.json"), str(tmp_path / "history.csv"), str(tmp_path / "ver.csv"))
     assert final["verification"] == {"status": "Restoration_Failed", "success": False, "wall_s": 9.0}

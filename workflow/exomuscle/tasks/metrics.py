@@ -72,11 +72,7 @@ def shoulder_flexion_by_muscles_pct(shoulder_moments: pd.DataFrame, torques: pd.
     return 100.0 * float(np.sqrt(np.mean(shoulder_moments["net"].to_numpy() ** 2))) / rms_tau
 
 
-def cocontraction(moments: pd.DataFrame, forces: pd.DataFrame, shoulder_moments: pd.DataFrame | None = None,
-                  torques: pd.DataFrame | None = None) -> dict:
-    """The co-contraction measures of one solve, as written into its stats.json (the shoulder's with its
-    muscles' moments and the inverse-dynamics torques)."""
-    out = {"antagonist_share_pct": antagonist_share_pct(moments), **triceps_in_flexion(moments, forces)}
-    if shoulder_moments is not None and torques is not None:
-        out["shoulder_flexion_by_muscles_pct"] = shoulder_flexion_by_muscles_pct(shoulder_moments, torques)
-    return out
+def cocontraction(moments: pd.DataFrame, forces: pd.DataFrame) -> dict:
+    """The elbow's co-contraction measures of one solve with the device (the exoskeleton's validation writes them
+    into its stats.json): the antagonist share and the triceps' force while the elbow flexes."""
+    return {"antagonist_share_pct": antagonist_share_pct(moments), **triceps_in_flexion(moments, forces)}

@@ -20,13 +20,12 @@ from exomuscle.core.io import write_table_csv
 from exomuscle.core.resources import resource
 from exomuscle.core.vocabulary import ARM_ONLY
 from exomuscle.ga import figures
-from exomuscle.rsm.contracts import Final
+from exomuscle.rsm.contracts import SIMILAR_RSD_PCT, Final
 from exomuscle.rsm.surface import rsd
 
 RESPONSES = ("rmse_traj_mm", "iter", "rrmse_q_pct")
 RSD = {"rmse_traj_mm": "rsd_rmse_traj_pct", "iter": "rsd_iter_pct", "rrmse_q_pct": "rsd_rrmse_q_pct"}  # as in
 # optimal_weights.csv
-SIMILAR_RSD_PCT = 10.0
 COLUMNS = ["method", "p_T", "p_Q", "p_Mu", *RESPONSES, "n_solves", "wall_s", *RSD.values(), "verified", "note"]
 DAY_S = 86400.0
 STUDY_WALL_S = {"thesis_rsm": 1.0 * DAY_S, "thesis_ga": 8.8 * DAY_S}  # "about one day"; 8.8 days (4.2.1.2)
