@@ -155,6 +155,7 @@ emg:
   grip_markers: [INDEX, LASTC]
   costs: [cr, fo, wen]
   weights: forces
+  tracking: torque_scaled
 
 report:
   dpi: 120

@@ -896,6 +896,11 @@ properties:
         type: string
         enum: [forces, calibration, ratio, study]
         default: forces
+      tracking:
+        description: "How each hand load's solve prices tracking (exomuscle.emg.tracking): torque_scaled multiplies p_T by the square of the load's torque scale (its inverse dynamics' RMS over the unloaded one's), keeping the calibrated balance between tracking and the torque and muscle terms; calibrated solves every load at the calibrated weights."
+        type: string
+        enum: [torque_scaled, calibrated]
+        default: torque_scaled
 
   # --- report --------------------------------------------------------------------------------------------
   report:

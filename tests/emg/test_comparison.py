@@ -7,7 +7,8 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from exomuscle.emg.comparison import ComparisonSettings, cocontraction, group_rows, rank_costs, variation_per_s
+from exomuscle.emg.comparison import (ComparisonSettings, cocontraction, group_rows, rank_costs, torque_correlations,
+                                      variation_per_s)
 from exomuscle.emg.stage import compare, ranking_verdict
 from exomuscle.muscles.definition import MUSCLES, load_parameters
 
@@ -109,7 +110,10 @@ def _solve_folder(path, forces: pd.DataFrame, success=True):
     forces.to_csv(path / "controls.csv", index=False)
     (path / "stats.json").write_text(json.dumps({"success": success, "status": "Solve_Succeeded" if success else
                                                  "Maximum_Iterations_Exceeded", "iter": 10, "rmse_traj_mm": 0.5,
-                                                 "rrmse_q_pct": 3.0, "weights_source": "test"}))
+                                                 "rrmse_q_pct": 3.0, "weights_source": "test",
+                                                 "weights": {"p_T": 1e3}, "tracking": {
+                                                     "rule": "torque_scaled", "torque_scale": 1.0,
+                                                     "p_T_factor": 1.0}}))
     return str(path)
 
 
@@ -151,6 +155,10 @@ def test_the_stage_tables_rank_and_say_it(tmp_path):
     assert "The EMG co-contracts" in md
     assert "appears in the forces of Forster and not in those of Crowninshield" in md
     assert "0 kg -0.50 to 0.90" in md and "Chattering" not in md
+    assert "Inverse dynamics' elbow torque against the EMG" in md  # a ramp follows neither burst: r below 0.5
+    assert "cannot follow the EMG, whatever its cost" in md
+    assert written["inverse_dynamics_correlation"].notna().all()
+    assert "p_T times the load's torque scale squared (emg.tracking: torque_scaled): x1 at 0 kg" in md
     coco = pd.read_csv(out["cocontraction.csv"])
     assert list(coco["source"]) == ["emg", "forces", "forces", "forces"]
     fo_pair = coco[(coco["cost"] == "fo")].iloc[0]
@@ -176,3 +184,24 @@ def test_variation_per_s_tells_a_burst_from_chatter():
     chatter = smooth * (np.arange(TIME.size) % 2)  # every other sample at zero
     assert variation_per_s(TIME, chatter) > 20 * variation_per_s(TIME, smooth)
     assert variation_per_s(TIME, np.zeros_like(TIME)) == 0.0
+
+
+def test_inverse_dynamics_torque_against_the_envelopes():
+    """A flexion torque shaped like the biceps burst and an extension one like the triceps' correlate exactly with
+    their own envelopes; flipping the torque's sign swaps which group it follows."""
+    emg = envelopes()
+    tau = pd.DataFrame({"time": TIME, "elbow_flexion": 2.0 * (emg["biceps"] - 0.05) - 3.0 * (emg["triceps"] - 0.05)})
+    r = torque_correlations(emg, tau)
+    assert r["biceps"] == pytest.approx(1.0) and r["triceps"] == pytest.approx(1.0)
+    flipped = torque_correlations(emg, tau.assign(elbow_flexion=-tau["elbow_flexion"]))
+    assert flipped["biceps"] < 0 and flipped["triceps"] < 0
+    only_flexion = torque_correlations(emg, tau.assign(elbow_flexion=np.abs(tau["elbow_flexion"]) + 0.1))
+    assert np.isnan(only_flexion["triceps"])  # no extension part at all: undefined, not 0
+
+
+def test_the_ceiling_sentence_says_what_the_torque_allows():
+    from exomuscle.emg.stage import ceiling_sentence
+    assert "could follow the EMG" in ceiling_sentence({3.0: {"biceps": 0.8, "triceps": 0.6}})
+    low = ceiling_sentence({0.0: {"biceps": 0.04, "triceps": -0.15}, 6.0: {"biceps": 0.06, "triceps": -0.11}})
+    assert "biceps 0.04 to 0.06; triceps -0.15 to -0.11" in low and "cannot follow the EMG" in low
+    assert "says nothing" in ceiling_sentence({0.0: {"biceps": np.nan, "triceps": np.nan}})

@@ -59,9 +59,19 @@ def test_a_comparison_setting_reruns_the_comparison_only(run):
 
 
 def test_a_new_hand_load_solves_only_that_load(run):
-    planned = _planned(run, {"emg": {"hand_loads_kg": [3.0, 0.0]}})
+    planned = _planned(run, {"emg": {"hand_loads_kg": [3.0, 1.5]}})
     assert planned == {"emg_load_model": 1, "emg_dynamics": 1, "emg_solve": 1, "emg_compare": 1, "emg_figure": 1,
                        "emg": 1}
+    # the bare arm's inverse dynamics is there already: the 3-kg solve's tracking is scaled against it
+    planned = _planned(run, {"emg": {"hand_loads_kg": [3.0, 0.0]}})
+    assert planned == {"emg_solve": 1, "emg_compare": 1, "emg_figure": 1, "emg": 1}
+
+
+def test_the_tracking_rule_reruns_the_solves(run):
+    stats = (run / "results" / "tasks" / "tinyemg" / "emg" / "load_3" / "amm-fo" / "stats.json").read_text()
+    assert '"rule": "torque_scaled"' in stats and '"p_T_factor"' in stats
+    planned = _planned(run, {"emg": {"tracking": "calibrated"}})
+    assert planned == {"emg_solve": 1, "emg_compare": 1, "emg_figure": 1, "emg": 1}
 
 
 def test_the_default_study_refuses_by_name(run):

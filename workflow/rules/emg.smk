@@ -86,6 +86,7 @@ rule emg_solve:
         unpack(emg_weights_inputs),
         kinematics=f"{EMG_DIR}/load_{{load}}/kinematics.csv",
         torques=f"{EMG_DIR}/load_{{load}}/torques.csv",
+        unloaded_torques=f"{EMG_DIR}/load_0/torques.csv",
         thorax=f"{EMG_DIR}/kinematics/thorax_pose.csv",
         model=f"{EMG_DIR}/load_{{load}}/model.json",
         resources=MUSCLE_RESOURCES,
@@ -94,6 +95,7 @@ rule emg_solve:
     params:
         **ocp_build_params(),
         weights=EMG_WEIGHTS,
+        tracking=EMG["tracking"],
         study_weights=lambda w: config["ocp"]["study_weights"][f"amm-{w.cost}"] if EMG_WEIGHTS == "study" else None,
     wildcard_constraints:
         load=EMG_LOAD_RE,

@@ -81,6 +81,21 @@ def group_rows(emg: pd.DataFrame, forces: pd.DataFrame, fmax: dict[str, float],
     return rows
 
 
+def torque_correlations(emg: pd.DataFrame, torques: pd.DataFrame, joint: str = "elbow_flexion") -> dict[str, float]:
+    """Pearson r of the joint's inverse-dynamics torque against each group's envelope, on the envelope's times within
+    the torques' span: its flexion part (positive) against the biceps, its extension part against the triceps.
+
+    A solve that carries the recorded motion's load without co-contraction gives each group a force proportional to
+    that part of the torque (one muscle group per sign), so these are what such a solve follows the EMG by: a low r
+    here says the load model (what the motion's inverse dynamics assumes acts on the hand), not the cost, is what
+    disagrees with the EMG."""
+    t, tt = emg["time"].to_numpy(), torques["time"].to_numpy()
+    inside = (t >= tt[0] - 1e-9) & (t <= tt[-1] + 1e-9)
+    tau = np.interp(t[inside], tt, torques[joint].to_numpy())
+    parts = {"biceps": np.maximum(tau, 0.0), "triceps": np.maximum(-tau, 0.0)}
+    return {g: pearson(emg[g].to_numpy()[inside], parts[g]) if np.ptp(parts[g]) > 0 else np.nan for g in GROUPS}
+
+
 def variation_per_s(time, x) -> float:
     """Total variation of x over its peak, per second: about 2 per burst-second for a smooth burst; tens when a
     solve's forces chatter between collocation points (a numerical artefact, not a force estimate)."""

@@ -17,7 +17,8 @@ import pandas as pd
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.vocabulary import COST_NAMES
-from exomuscle.emg.comparison import GROUPS, ComparisonSettings, cocontraction, group_rows, rank_costs
+from exomuscle.emg.comparison import (GROUPS, ComparisonSettings, cocontraction, group_rows, rank_costs,
+                                      torque_correlations)
 from exomuscle.emg.envelope import envelope_table
 from exomuscle.emg.timing import MUSCLE_GROUPS
 from exomuscle.model.definition import Model
@@ -74,15 +75,20 @@ def compare(solves: list[dict], envelopes_csv: str, envelopes_json: str, torques
     emg = pd.read_csv(envelopes_csv)
     peaks = json.loads(Path(envelopes_json).read_text())["groups"]
     fmax = {m: p.peak_force for m, p in load_parameters().items()}
+    ceiling = {float(load): torque_correlations(emg, pd.read_csv(path)) for load, path in torques.items()}
     rows, pairs = [], [dict(source="emg", cost="", hand_load_kg=np.nan, solve_success=True,
                             **_flat(cocontraction(emg["time"], emg["biceps"], emg["triceps"], settings)))]
     for s in sorted(solves, key=lambda s: (s["cost"], s["hand_load_kg"])):
         forces, stats = solve_forces(s["folder"])
         head = {"cost": s["cost"], "hand_load_kg": float(s["hand_load_kg"]), "solve_success": bool(stats["success"]),
                 "solve_status": stats["status"], "iter": stats["iter"], "rmse_traj_mm": stats["rmse_traj_mm"],
-                "rrmse_q_pct": stats.get("rrmse_q_pct"), "weights_source": stats.get("weights_source")}
+                "rrmse_q_pct": stats.get("rrmse_q_pct"), "weights_source": stats.get("weights_source"),
+                "p_T": stats["weights"]["p_T"], "tracking": (stats.get("tracking") or {}).get("rule"),
+                "p_T_factor": (stats.get("tracking") or {}).get("p_T_factor")}
         group = group_rows(emg, forces, fmax, settings)
-        rows += [dict(head, **r, emg_peak_mV=peaks[r["muscle_group"]]["peak_mV"]) for r in group]
+        rows += [dict(head, **r, emg_peak_mV=peaks[r["muscle_group"]]["peak_mV"],
+                      inverse_dynamics_correlation=ceiling.get(float(s["hand_load_kg"]), {}).get(r["muscle_group"]))
+                 for r in group]
         on_emg_times = _on_times(emg["time"].to_numpy(), forces)
         t = on_emg_times["time"].to_numpy()
         summed = {g: on_emg_times[list(m)].sum(axis=1).to_numpy() for g, m in MUSCLE_GROUPS.items()}
@@ -99,7 +105,7 @@ def compare(solves: list[dict], envelopes_csv: str, envelopes_json: str, torques
     write_table_csv(out_csv, table)
     coco = pd.DataFrame(pairs)
     write_table_csv(out_cocontraction, coco)
-    Path(out_md).write_text(summary_markdown(table, coco, _torque_ranges(torques), peaks, settings, study))
+    Path(out_md).write_text(summary_markdown(table, coco, _torque_ranges(torques), peaks, settings, study, ceiling))
     return table
 
 
@@ -125,7 +131,7 @@ def _torque_ranges(torques: dict[float, str]) -> dict[float, tuple[float, float]
 
 
 def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dict, peaks: dict,
-                     settings: ComparisonSettings, study: str) -> str:
+                     settings: ComparisonSettings, study: str, ceiling: dict | None = None) -> str:
     """comparison.md: which cost follows the EMG best, and whether the EMG's co-contraction shows in each cost."""
     ranked = rank_costs(table)
     lines = [f"# Muscle forces against EMG ({study})", ""]
@@ -140,7 +146,10 @@ def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dic
         if c == solves["cost"].iloc[0] else
         f"{COST_NAMES[c]} {g['rrmse_q_pct'].min():.0f}-{g['rrmse_q_pct'].max():.0f} %, "
         f"{g['rmse_traj_mm'].min():.2f}-{g['rmse_traj_mm'].max():.2f} mm"
-        for c, g in solves.groupby("cost", sort=False)) + f"; weights: {solves['weights_source'].iloc[0]}.", ""]
+        for c, g in solves.groupby("cost", sort=False)) + f"; weights: {solves['weights_source'].iloc[0]}"
+        + _tracking_words(solves) + ".", ""]
+    if ceiling:
+        lines += [ceiling_sentence(ceiling), ""]
     rough = table[table["force_variation_per_s"] > CHATTER_RATIO * table["emg_variation_per_s"]]
     if len(rough):
         lines += [f"Chattering forces (total variation per second over {CHATTER_RATIO:g} times their envelope's; "
@@ -182,6 +191,36 @@ def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dic
                      f"{_num(c['biceps_during_triceps'])} |")
     lines += ["", cocontraction_verdict(coco)]
     return "\n".join(lines) + "\n"
+
+
+def _tracking_words(solves: pd.DataFrame) -> str:
+    """How the solves priced tracking against the load (emg.tracking), when their stats say."""
+    if "tracking" not in solves or solves["tracking"].isna().all():
+        return ""
+    factors = solves.drop_duplicates("hand_load_kg").sort_values("hand_load_kg")
+    if (solves["tracking"] == "calibrated").all():
+        return ", p_T as calibrated at every hand load (emg.tracking: calibrated)"
+    return ("; p_T times the load's torque scale squared (emg.tracking: torque_scaled): " + ", ".join(
+        f"x{f:.3g} at {m:g} kg" for m, f in zip(factors["hand_load_kg"], factors["p_T_factor"])))
+
+
+def ceiling_sentence(ceiling: dict[float, dict[str, float]]) -> str:
+    """What a solve that carries the load can reach: inverse dynamics' elbow torque against each envelope."""
+    loads = sorted(ceiling)
+    words = "; ".join(f"{g} {min(ceiling[m][g] for m in loads):.2f} to {max(ceiling[m][g] for m in loads):.2f}"
+                      for g in GROUPS if all(np.isfinite(ceiling[m][g]) for m in loads))
+    best = max((v for m in loads for v in ceiling[m].values() if np.isfinite(v)), default=np.nan)
+    if not np.isfinite(best):
+        verdict = "so it says nothing of what a solve could follow"
+    elif best < FOLLOWS_R:
+        verdict = ("so a solve that carries this load model cannot follow the EMG, whatever its cost: the forces "
+                   "acting on the hand are what disagrees with it")
+    else:
+        verdict = "so a solve that carries the load could follow the EMG"
+    return (f"Inverse dynamics' elbow torque against the EMG, over the hand loads (Pearson r of its flexion part with "
+            f"the biceps envelope and of its extension part with the triceps'; a solve that carries the load without "
+            f"co-contraction gives each group a force in proportion to its part): {words or 'none defined'}; "
+            f"{verdict}.")
 
 
 FOLLOWS_R = 0.5  # below this mean r, "best" would only name the least bad

@@ -29,12 +29,13 @@ log = logging.getLogger(__name__)
 
 
 def solve_task(inputs: dict, task: str, variant: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
-               gravity_m_s2: float, weights: dict[str, float], weights_source: str, out_dir: str) -> dict:
+               gravity_m_s2: float, weights: dict[str, float], weights_source: str, out_dir: str,
+               extra: dict | None = None) -> dict:
     """Solve one task with one variant at `weights`; a solve that does not converge keeps every output, flagged
-    (success false, IPOPT's status). Returns its stats."""
+    (success false, IPOPT's status). `extra` goes into stats.json as it is. Returns its stats."""
     ocp = build(inputs, variant, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2)
     sol = ocp.solve(weights)
-    extra = {"variant": variant, "weights_source": weights_source}
+    extra = {"variant": variant, "weights_source": weights_source, **(extra or {})}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     model = Model.from_json(inputs["model"])
