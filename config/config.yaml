@@ -201,6 +201,7 @@ moco:
   min_control: 0.0
   gravity: thorax_mean
   reserves:
+    pricing: ours
     optimal_force_nm: 100.0
     coordinates: {elbow_flexion: 1.0}
   compare: [elbow_flexion, shoulder_flexion, pro_sup]

@@ -1138,8 +1138,13 @@ properties:
         additionalProperties: false
         default: {}
         properties:
+          pricing:
+            description: "ours (the default) prices each reserve as our Crowninshield solve of moco.variant prices its generalised force, from its weights, its optimal torques and its forces (exomuscle.moco.pricing); fixed takes optimal_force_nm and coordinates."
+            type: string
+            enum: [ours, fixed]
+            default: ours
           optimal_force_nm:
-            description: Optimal force R (N·m per unit control) of the reserves of every coordinate not named in `coordinates`.
+            description: With pricing fixed, the optimal force R (N·m per unit control) of the reserves of every coordinate not named in `coordinates`.
             type: number
             exclusiveMinimum: 0
             default: 100.0

@@ -271,6 +271,14 @@ MOCO = config["moco"]
 MOCO_DIR = f"results/moco/{STUDY}/{MOCO['task']}"
 
 
+def moco_pricing_inputs():
+    """With moco.reserves.pricing ours, MocoInverse's reserves are priced from our solve of moco.variant: its
+    folder is an input (exomuscle.moco.pricing)."""
+    if MOCO["reserves"].get("pricing", "ours") != "ours":
+        return {}
+    return {"solve": f"results/tasks/{STUDY}/{MOCO['task']}/{MOCO['variant']}"}
+
+
 def moco_outputs():
     """The Moco cross-check's table (workflow/rules/moco.smk); in rule all only with moco.enabled."""
     return [f"results/tasks/{STUDY}/moco_comparison.csv"]

@@ -16,6 +16,7 @@ rule moco_inverse:
         kinematics=f"{KIN}/{MOCO['task']}/kinematics.csv",
         thorax=f"{KIN}/{MOCO['task']}/thorax_pose.csv",
         resources=MUSCLE_RESOURCES,
+        **moco_pricing_inputs(),
     output:
         model=f"{MOCO_DIR}/model.osim",
         answer=f"{MOCO_DIR}/answer.json",

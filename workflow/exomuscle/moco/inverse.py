@@ -32,6 +32,7 @@ class MocoSettings:
     min_control: float = 0.0
     reserve_optimal_force_nm: float = 100.0
     reserve_overrides_nm: dict[str, float] = field(default_factory=lambda: {"elbow_flexion": 1.0})
+    reserve_pricing: str = "ours"   # exomuscle.moco.pricing; "fixed": the two settings above
 
     @classmethod
     def from_config(cls, moco: dict) -> "MocoSettings":
@@ -41,7 +42,8 @@ class MocoSettings:
                    constraint_tolerance=float(moco["constraint_tolerance"]),
                    max_iterations=moco.get("max_iterations"), min_control=float(moco.get("min_control", 0.0)),
                    reserve_optimal_force_nm=float(reserves.get("optimal_force_nm", 100.0)),
-                   reserve_overrides_nm={k: float(v) for k, v in reserves.get("coordinates", {}).items()})
+                   reserve_overrides_nm={k: float(v) for k, v in reserves.get("coordinates", {}).items()},
+                   reserve_pricing=reserves.get("pricing", "ours"))
 
     def reserves(self, coordinates: list[str]) -> dict[str, float]:
         """Optimal force (N·m) of the reserve on each coordinate; an override of an unknown coordinate is an error."""
@@ -53,8 +55,11 @@ class MocoSettings:
 
 def build_request(model_osim: str | Path, kinematics: str | Path, coordinates: list[str], window: tuple[float, float],
                   settings: MocoSettings, moment_arm_coordinates=("elbow_flexion",),
-                  solution: str | Path | None = None) -> dict:
-    """The request inverse_process reads (absolute paths: it runs in a temporary directory)."""
+                  solution: str | Path | None = None, reserves: dict[str, float] | None = None) -> dict:
+    """The request inverse_process reads (absolute paths: it runs in a temporary directory). `reserves`, when
+    given (moco.reserves.pricing: ours), are the reserves' optimal forces instead of the settings'."""
+    if reserves is not None and sorted(reserves) != sorted(coordinates):
+        raise ValueError(f"reserves name {sorted(reserves)}, the model's coordinates are {sorted(coordinates)}")
     t0, tf = map(float, window)
     if not tf > t0:
         raise ValueError(f"time window {window} is empty")
@@ -62,7 +67,8 @@ def build_request(model_osim: str | Path, kinematics: str | Path, coordinates: l
             "initial_time": t0, "final_time": tf, "mesh_intervals": settings.mesh_intervals,
             "convergence_tolerance": settings.convergence_tolerance,
             "constraint_tolerance": settings.constraint_tolerance, "max_iterations": settings.max_iterations,
-            "min_control": settings.min_control, "reserves": settings.reserves(list(coordinates)),
+            "min_control": settings.min_control,
+            "reserves": dict(reserves) if reserves is not None else settings.reserves(list(coordinates)),
             "moment_arm_coordinates": list(moment_arm_coordinates),
             "solution": str(Path(solution).resolve()) if solution else None}
 

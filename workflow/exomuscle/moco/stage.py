@@ -7,6 +7,7 @@ OCP tracks) over the same window as our OCP (the kinematics' first to last time)
 """
 from __future__ import annotations
 
+import json
 import logging
 from pathlib import Path
 
@@ -35,7 +36,8 @@ def model_gravity(mode: str, thorax_csv: str | Path, lab_up_axis: str, gravity_m
 
 def run_inverse(inputs: dict, moco_cfg: dict, muscle_variant: str, lab_up_axis: str, gravity_m_s2: float,
                 out: dict) -> MocoResult:
-    """inputs: model (model.json), motion (q.mot), kinematics (kinematics.csv), thorax (thorax_pose.csv);
+    """inputs: model (model.json), motion (q.mot), kinematics (kinematics.csv), thorax (thorax_pose.csv), and with
+    moco.reserves.pricing ours, solve (our solve folder of moco.variant, whose pricing Moco's reserves take);
     out: model (.osim written), answer (.json), forces (.csv), solution (.sto), solver_log."""
     from exomuscle.export.osim import write_osim
     from exomuscle.model.definition import Model
@@ -45,14 +47,17 @@ def run_inverse(inputs: dict, moco_cfg: dict, muscle_variant: str, lab_up_axis: 
     write_osim(model, out["model"], variant=muscle_variant, gravity=gravity)
     time = pd.read_csv(inputs["kinematics"], usecols=["time"])["time"].to_numpy()
     settings = MocoSettings.from_config(moco_cfg)
+    reserves, pricing = ours_pricing(inputs["solve"]) if settings.reserve_pricing == "ours" else (
+        None, {"pricing": "fixed"})
     request = build_request(out["model"], inputs["motion"], model.coordinate_names, (time[0], time[-1]), settings,
-                            moment_arm_coordinates=moco_cfg["compare"], solution=out["solution"])
+                            moment_arm_coordinates=moco_cfg["compare"], solution=out["solution"], reserves=reserves)
     log.info("MocoInverse on %s, %s, gravity %s, window %.3f-%.3f s: %d intervals, tol %g/%g, reserves %s",
              inputs["motion"], out["model"], gravity, time[0], time[-1], settings.mesh_intervals,
              settings.convergence_tolerance, settings.constraint_tolerance, request["reserves"])
     result = run(request, log_path=out["solver_log"])
     result.record["gravity"] = list(gravity)
     result.answer["gravity"] = list(gravity)
+    result.answer["reserve_pricing"] = result.record["reserve_pricing"] = pricing
     result.save(out["answer"])
     result.forces_table().to_csv(out["forces"], index=False, float_format="%.10g")
     r = result.record
@@ -62,6 +67,19 @@ def run_inverse(inputs: dict, moco_cfg: dict, muscle_variant: str, lab_up_axis: 
     if not r["success"]:
         log.warning("MocoInverse did not converge (%s): kept and flagged", r["status"])
     return result
+
+
+def ours_pricing(solve_folder: str | Path) -> tuple[dict[str, float], dict]:
+    """Moco's reserves priced as our solve in `solve_folder` prices its generalised forces (exomuscle.moco.pricing)."""
+    from exomuscle.moco.pricing import reserves_from_solve
+    from exomuscle.ocp.results import acting_controls
+
+    folder = Path(solve_folder)
+    forces = acting_controls(pd.read_csv(folder / "states.csv"), pd.read_csv(folder / "controls.csv"), list(MUSCLES))
+    stats = json.loads((folder / "stats.json").read_text())
+    params = load_parameters()
+    return reserves_from_solve(stats, forces, list(MUSCLES), [params[m].peak_force for m in MUSCLES],
+                               [params[m].pcsa for m in MUSCLES])
 
 
 def write_comparison(inputs: dict, moco_cfg: dict, muscles_cfg: dict, ipopt_tol: float, lab_up_axis: str,
