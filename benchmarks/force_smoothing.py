@@ -11,7 +11,8 @@ final state fixed unless said):
 - `interval N×3`: constant per interval on three times as many intervals (as many control samples as
   `collocation`; a different grid, so its objective is its own grid's quadrature of the same integrals);
 - `rate p_dF`: controls at every collocation point with the force-rate term p_dF·∫ Σ (Ḟ/F_max)² dt over
-  neighbouring control samples (ocp.force_rate_weight; one build serves every p_dF: it is an NLP parameter).
+  neighbouring control samples (ocp.force_rate_weight; one build serves every p_dF: it is an NLP parameter), on
+  first or second differences (--rate-order, default ocp.force_rate_order).
 Per solve: IPOPT status, iterations, solve time, the study's objective p_T T + p_Q Q + p_Mu Mu (without the
 force-rate term) relative to `collocation`'s, RMSE_traj, rRMSE_Q, how many muscles are active (RMS force above 1 %
 of F_max), the largest roughness among them (ocp.roughness: RMS of the second difference of the force over its
@@ -26,7 +27,8 @@ kinematics stage on it, e.g. in a clone: `git clone . /tmp/h3 && ln -s $PWD/.ven
 .venv/bin/snakemake kinematics --cores 1 --configfile config/public_data.yaml --config data_root=<the data>`.
 
     .venv/bin/python benchmarks/force_smoothing.py [--sections smoothing end] [--tasks efe es zc ar]
-        [--costs cr fo wen] [--rates 1e-6 1e-5 1e-4 1e-3] [--configfile PATH] [--results DIR] [--json PATH]
+        [--costs cr fo wen] [--rates 1e-6 1e-5 1e-4 1e-3] [--rate-order 1|2] [--configfile PATH] [--results DIR]
+        [--json PATH]
 """
 from __future__ import annotations
 
@@ -116,7 +118,8 @@ def smoothing(study: Study, args) -> None:
         for cost in args.costs:
             weights = study.weights(cost)
             results = {}
-            plain = study.ocp(task, cost, controls="collocation", force_rate_weight=0.0)
+            plain = study.ocp(task, cost, controls="collocation", force_rate_weight=0.0,
+                              force_rate_order=args.rate_order or study.config["ocp"]["force_rate_order"])
             results["collocation"] = solve_row(plain, weights)
             for p in args.rates:
                 results[f"rate {p:.0e}"] = solve_row(plain, {**weights, "p_dF": p})
@@ -184,6 +187,8 @@ if __name__ == "__main__":
     parser.add_argument("--sections", nargs="+", default=list(SECTIONS), choices=list(SECTIONS))
     parser.add_argument("--tasks", nargs="+", default=["efe", "es", "zc", "ar"])
     parser.add_argument("--costs", nargs="+", default=["cr", "fo", "wen"], choices=["cr", "fo", "wen"])
+    parser.add_argument("--rate-order", type=int, choices=[1, 2], default=None,
+                        help="differences of the force-rate term (ocp.force_rate_order; default the config's)")
     parser.add_argument("--rates", nargs="+", type=float, default=[1e-6, 1e-5, 1e-4, 1e-3],
                         help="force-rate weights p_dF of the smoothing section")
     parser.add_argument("--configfile", help="a study's config merged over config/config.yaml (as Snakemake's)")

@@ -56,6 +56,7 @@ ocp:
   degree: 3
   controls: collocation
   force_rate_weight: 1.0e-3
+  force_rate_order: 2
   points_per_job: 4
   beta_elbow: 1000.0
   generalised_forces:

@@ -352,6 +352,11 @@ properties:
         minimum: 0
         maximum: 1.0
         default: 1.0e-3
+      force_rate_order:
+        description: "The differences the force-rate term takes (exomuscle.ocp.parts.RateTerm): 1, the first differences (about the integral of the force's rate squared); 2, the second differences of neighbouring control samples in the same units, which remove the forces' alternation between collocation points as strongly and hold back a fast but smooth change far less."
+        type: integer
+        enum: [1, 2]
+        default: 2
       points_per_job:
         description: Design points one Snakemake job solves with one NLP build (1 for the widest fan-out on a cluster, more to amortise the build on one machine).
         type: integer

@@ -62,6 +62,43 @@ def test_the_force_rate_term_on_hand_computed_forces(small_amm, controls):
     assert ocp.term_values(ocp.pack(traj))["dF"] == pytest.approx(expected, rel=1e-12)
 
 
+@pytest.fixture(scope="module")
+def small_amm_second(model, efe_data):
+    """small_amm with the second-difference rate term (ocp.force_rate_order 2)."""
+    return prepare_ocp(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=4, codegen=False,
+                                                    force_rate_order=2))
+
+
+@pytest.mark.parametrize("controls", ["linear", "quadratic", "alternating"])
+def test_the_second_difference_rate_term_on_hand_computed_forces(small_amm_second, controls):
+    """With v_k = ΔF_k/(F_max Δt_k): a linear F has constant v and costs nothing; F = F_max·c·t² has
+    v_k = c (t_k + t_{k+1}), so each row is c (t_{k+1} − t_{k−1}) = 2 c Δt̄_k and the term Σ_k 4 c² Δt̄_k³;
+    an alternating F_max·a·(−1)^k has v_k = ±2a/Δt_k of alternating sign, rows 2a (1/Δt_k + 1/Δt_{k−1})."""
+    ocp = small_amm_second
+    traj = ocp.unpack(ocp.initial_guess())
+    t = ocp.grid.control_times
+    dt = np.diff(t)
+    mean_dt = 0.5 * (dt[1:] + dt[:-1])
+    fmax = ocp.problem.context.fmax[:, None]
+    c, a = 0.3, 0.05
+    if controls == "linear":
+        traj.controls["F_M"][:] = fmax * (0.1 + c * (t - t[0]))[None, :]
+        expected = 0.0
+    elif controls == "quadratic":
+        traj.controls["F_M"][:] = fmax * c * (t**2)[None, :]
+        expected = len(MUSCLES) * np.sum(4 * c**2 * mean_dt**3)
+    else:
+        traj.controls["F_M"][:] = fmax * a * (-1.0) ** np.arange(t.size)[None, :]
+        expected = len(MUSCLES) * np.sum((2 * a * (1 / dt[1:] + 1 / dt[:-1])) ** 2 * mean_dt)
+    assert ocp.term_values(ocp.pack(traj))["dF"] == pytest.approx(expected, rel=1e-10, abs=1e-14)
+
+
+def test_a_rate_term_of_another_order_is_refused():
+    from exomuscle.ocp.parts import RateTerm
+    with pytest.raises(ValueError, match="rate term dF: order 3 is not 1 or 2"):
+        RateTerm("dF", "p_dF", "F_M", order=3)
+
+
 def test_the_force_rate_terms_derivatives_match_finite_differences(small_amm, rng):
     """With only the rate term weighted (p = (0, 0, 0, 1)), the structured f, gradient and Hessian are the rate
     term's: central differences of its value and of the gradient (exact but for rounding: it is quadratic)."""

@@ -125,7 +125,11 @@ class RateTerm:
     a constant Hessian that couples neighbouring columns, so the transcription adds it beside the point terms.
     `default`: the weight's value when a solve is given none (a design table names only the study's weights);
     with `relative_to` (another term's weight) it is a factor instead, and the weight is default · that weight,
-    so the term keeps its share of the objective when a calibration moves the other weight."""
+    so the term keeps its share of the objective when a calibration moves the other weight.
+    `order` 2 takes the second difference instead, weight · Σ_k Σ_i ((v_{i,k} − v_{i,k−1}) / scale_i)² · Δt̄_k with
+    v the first differences over Δt: the same units, as strong on controls that alternate between neighbouring
+    samples (four times as strong), and weaker by (ω Δt)² on a smooth change of frequency ω, so it removes the
+    grid's alternation without lagging the motion's fast reversals."""
 
     name: str
     weight: str
@@ -133,6 +137,11 @@ class RateTerm:
     scale: float | np.ndarray = 1.0
     default: float = 0.0
     relative_to: str | None = None
+    order: int = 1
+
+    def __post_init__(self):
+        if self.order not in (1, 2):
+            raise ValueError(f"rate term {self.name}: order {self.order!r} is not 1 or 2")
 
     def default_weight(self, weights: Mapping[str, float]) -> float | None:
         """The weight's value when a solve leaves it out (None: the weight it follows is missing too)."""

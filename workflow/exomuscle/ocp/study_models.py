@@ -88,6 +88,7 @@ class OCPSettings(Transcription):
     velocity_bound: float = 20.0     # rad/s
     torque_bound: float = 500.0      # N·m
     force_rate_weight: float = 1e-3  # p_dF of the force-rate term dF = ∫ Σ (Ḟ/F_max)² dt (s⁻¹) at STUDY_P_MU; AMM only
+    force_rate_order: int = 1  # 1: first differences of F; 2: second differences (parts.RateTerm)
     # β of the named coordinates in Q = ∫ Σ β Q_H² (the others keep theirs): the sizing's option of pricing only the
     # joints the device assists (exo.sizing.torque_weights); empty in every study model
     torque_weights: dict[str, float] = field(default_factory=dict)
@@ -208,7 +209,8 @@ class StudyModel:
         forces = ControlBlock("F_M", tuple(MUSCLES), 0.0, fmax, lambda smp: np.tile(0.01 * fmax, (len(smp["time"]), 1)),
                               columns=tuple(MUSCLES), sto_columns=tuple(MUSCLES))
         newton = None
-        rate = RateTerm("dF", "p_dF", "F_M", scale=fmax, default=s.force_rate_per_p_mu, relative_to="p_Mu")
+        rate = RateTerm("dF", "p_dF", "F_M", scale=fmax, default=s.force_rate_per_p_mu, relative_to="p_Mu",
+                        order=s.force_rate_order)
         if s.cost == "wen" and s.wen_hessian == "convex":
             # in F only (with wen_torque "control" the curvature in Q_E is left out as well)
             newton = NewtonModel("F_M", lambda pt: wen_convex_hessian(pt["F_M"], pcsa, self._wen_torque(pt),
@@ -324,7 +326,8 @@ def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSet
                        conditional_switch_deg=muscles_cfg["conditional_switch_deg"],
                        velocity_bound=solver_cfg["bounds"]["velocity_rad_s"],
                        torque_bound=solver_cfg["bounds"]["torque_nm"], ipopt=dict(solver_cfg["ipopt"]),
-                       force_rate_weight=solver_cfg.get("force_rate_weight", OCPSettings.force_rate_weight))
+                       force_rate_weight=solver_cfg.get("force_rate_weight", OCPSettings.force_rate_weight),
+                       force_rate_order=solver_cfg.get("force_rate_order", OCPSettings.force_rate_order))
 
 
 def build(inputs: dict, variant: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,

@@ -140,18 +140,28 @@ class Collocation:
         return ca.mtimes(self.lin, w) + ca.mtimes(self.place, ca.vec(point_rows))
 
     def _rate_matrix(self, term) -> ca.DM:
-        """D with |D w|² = Σ_k Σ_i ((u_{i,k+1} − u_{i,k}) / scale_i)² / Δt_k over the block's control columns."""
+        """D with |D w|² = Σ_k Σ_i ((u_{i,k+1} − u_{i,k}) / scale_i)² / Δt_k over the block's control columns, or
+        for order 2, Σ_k Σ_i ((v_{i,k} − v_{i,k−1}) / scale_i)² Δt̄_k, v_k = (u_{k+1} − u_k) / Δt_k and Δt̄_k the
+        mean of Δt_{k−1} and Δt_k (parts.RateTerm)."""
         L, g = self.layout, self.grid
         block = self.problem.block(term.block)
         n, rows = block.size, L.rows[block.name]
         coef = (L.scales["U"][rows] if L.scaled else np.ones(n)) / np.broadcast_to(np.asarray(term.scale, float), (n,))
         dt = np.diff(g.control_times)
-        k, i = np.divmod(np.arange(dt.size * n), n)
-        col = L.offsets["U"] + L.nu * k + rows.start + i
-        value = coef[i] / np.sqrt(dt[k])
-        rows_d = np.concatenate([k * n + i, k * n + i]).tolist()
-        return ca.DM.triplet(rows_d, np.concatenate([col + L.nu, col]).tolist(),
-                             np.concatenate([value, -value]).tolist(), dt.size * n, self.n_w)
+        K = dt.size + 1
+        first = np.zeros((K - 1, K))  # one muscle's differences over the K samples, as weights of its samples
+        first[np.arange(K - 1), np.arange(K - 1)], first[np.arange(K - 1), np.arange(1, K)] = -1.0, 1.0
+        if term.order == 1:
+            per_sample = first / np.sqrt(dt)[:, None]
+        else:
+            mean_dt = 0.5 * (dt[1:] + dt[:-1])
+            per_sample = np.sqrt(mean_dt)[:, None] * np.diff(first / dt[:, None], axis=0)
+        r, k = np.nonzero(per_sample)
+        i = np.arange(n)
+        rows_d = (r[:, None] * n + i).ravel()
+        cols = (L.offsets["U"] + L.nu * k[:, None] + rows.start + i).ravel()
+        values = (per_sample[r, k][:, None] * coef[None, :]).ravel()
+        return ca.DM.triplet(rows_d.tolist(), cols.tolist(), values.tolist(), per_sample.shape[0] * n, self.n_w)
 
     # --- index bookkeeping (numpy, once) --------------------------------------------------------------
     def _point_rows(self) -> np.ndarray:
