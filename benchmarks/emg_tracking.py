@@ -1,8 +1,9 @@
-"""How the EMG solves' tracking rule (config emg.tracking) and the force-rate term change the loaded box lift.
+"""How the EMG solves' weighting rule (config emg.tracking) and the force-rate term change the loaded box lift.
 
 For every cost and hand load of a finished real-data EMG stage (results/tasks/<study>/emg/), the pipeline's OCP is
-solved under three settings: `calibrated` (the calibrated weights as they are), `torque_scaled` (p_T times the
-load's torque scale squared, the default) and `torque_scaled, no dF` (the same without the force-rate term). The
+solved under four settings: `calibrated` (the calibrated weights as they are), `torque_scaled` (each weight times
+the load's torque scale to the power 2 minus its term's degree, the default), `ts, 1st diff` (the same with the
+force-rate term on first differences, ocp.force_rate_order 1) and `ts, no dF` (without the force-rate term). The
 calibrated weights are read from the bare arm's solve (load 0, where both rules agree). Per solve: status,
 iterations, RMSE_traj, rRMSE_Q, the antagonist share of the elbow moment, the peak activation, the largest
 roughness of an active muscle, and Pearson r of each group's summed force against its EMG envelope.
@@ -35,10 +36,11 @@ from exomuscle.emg.stage import load_label  # noqa: E402
 from exomuscle.emg.tracking import torque_scale, tracked_weights  # noqa: E402
 from exomuscle.muscles.definition import MUSCLES, load_parameters  # noqa: E402
 from exomuscle.ocp.results import acting_controls, control_table, responses, state_table  # noqa: E402
-from exomuscle.ocp.study_models import build  # noqa: E402
+from exomuscle.ocp.study_models import build, solver_settings  # noqa: E402
 
-SETTINGS = (("calibrated", "calibrated", False), ("torque_scaled", "torque_scaled", False),
-            ("torque_scaled, no dF", "torque_scaled", True))
+# (label, emg.tracking, ocp.force_rate_order or None for the config's, without the force-rate term)
+SETTINGS = (("calibrated", "calibrated", None, False), ("torque_scaled", "torque_scaled", None, False),
+            ("ts, 1st diff", "torque_scaled", 1, False), ("ts, no dF", "torque_scaled", None, True))
 COLUMNS = [("cost", 4), ("load kg", 7), ("setting", 20), ("iter", 4), ("RMSE mm", 7), ("rRMSE_Q %", 9),
            ("antag %", 7), ("peak act", 8), ("rough", 5), ("r biceps", 8), ("r triceps", 9), ("status", 16)]
 
@@ -70,17 +72,20 @@ def main() -> None:
                 inputs = {"kinematics": str(folder / "kinematics.csv"), "torques": str(folder / "torques.csv"),
                           "thorax": str(emg_dir / "kinematics" / "thorax_pose.csv"),
                           "model": str(folder / "model.json")}
-                ocp = build(inputs, f"amm-{cost}", solver, muscles, config["recordings"]["lab_up_axis"],
-                            config["dynamics"]["gravity_m_s2"])
+                orders = {o or solver["force_rate_order"] for _, _, o, _ in SETTINGS}
+                ocps = {o: build(inputs, f"amm-{cost}", {**solver, "force_rate_order": o}, muscles,
+                                 config["recordings"]["lab_up_axis"], config["dynamics"]["gravity_m_s2"])
+                        for o in sorted(orders)}
                 scale = torque_scale(inputs["torques"], str(emg_dir / "load_0" / "torques.csv"))
-                for label, rule, no_rate in SETTINGS:
-                    weights, _ = tracked_weights(calibrated, rule, scale)
-                    sol = ocp.solve({**weights, **({"p_dF": 0.0} if no_rate else {})})
+                p_dF = solver_settings(f"amm-{cost}", solver, muscles).force_rate_per_p_mu * calibrated["p_Mu"]
+                for label, rule, order, no_rate in SETTINGS:
+                    weights, _ = tracked_weights(calibrated, rule, scale, cost, 0.0 if no_rate else p_dF)
+                    sol = ocps[order or solver["force_rate_order"]].solve(weights)
                     stats = responses(ocp, sol)
                     forces = acting_controls(state_table(ocp, sol), control_table(ocp, sol), list(MUSCLES))
                     r = {g["muscle_group"]: g["correlation"] for g in group_rows(emg, forces, fmax, cmp)}
-                    row = {"cost": cost, "hand_load_kg": load, "setting": label, "p_T_factor": scale**2 if
-                           rule == "torque_scaled" else 1.0, "iter": sol.iterations,
+                    row = {"cost": cost, "hand_load_kg": load, "setting": label, "torque_scale": scale,
+                           "iter": sol.iterations,
                            "rmse_traj_mm": stats["rmse_traj_mm"], "rrmse_q_pct": stats["rrmse_q_pct"],
                            "antagonist_share_pct": stats["antagonist_share_pct"],
                            "peak_activation": stats["peak_activation"],

@@ -113,7 +113,7 @@ def _solve_folder(path, forces: pd.DataFrame, success=True):
                                                  "rrmse_q_pct": 3.0, "weights_source": "test",
                                                  "weights": {"p_T": 1e3}, "tracking": {
                                                      "rule": "torque_scaled", "torque_scale": 1.0,
-                                                     "p_T_factor": 1.0}}))
+                                                     "p_T_factor": 1.0, "p_Mu_factor": 1.0}}))
     return str(path)
 
 
@@ -158,7 +158,7 @@ def test_the_stage_tables_rank_and_say_it(tmp_path):
     assert "Inverse dynamics' elbow torque against the EMG" in md  # a ramp follows neither burst: r below 0.5
     assert "cannot follow the EMG, whatever its cost" in md
     assert written["inverse_dynamics_correlation"].notna().all()
-    assert "p_T times the load's torque scale squared (emg.tracking: torque_scaled): x1 at 0 kg" in md
+    assert "s the load's torque scale (emg.tracking: torque_scaled; p_T times s²" in md and "s 1 at 0 kg" in md
     coco = pd.read_csv(out["cocontraction.csv"])
     assert list(coco["source"]) == ["emg", "forces", "forces", "forces"]
     fo_pair = coco[(coco["cost"] == "fo")].iloc[0]

@@ -84,7 +84,8 @@ def compare(solves: list[dict], envelopes_csv: str, envelopes_json: str, torques
                 "solve_status": stats["status"], "iter": stats["iter"], "rmse_traj_mm": stats["rmse_traj_mm"],
                 "rrmse_q_pct": stats.get("rrmse_q_pct"), "weights_source": stats.get("weights_source"),
                 "p_T": stats["weights"]["p_T"], "tracking": (stats.get("tracking") or {}).get("rule"),
-                "p_T_factor": (stats.get("tracking") or {}).get("p_T_factor")}
+                "p_T_factor": (stats.get("tracking") or {}).get("p_T_factor"),
+                "p_Mu_factor": (stats.get("tracking") or {}).get("p_Mu_factor")}
         group = group_rows(emg, forces, fmax, settings)
         rows += [dict(head, **r, emg_peak_mV=peaks[r["muscle_group"]]["peak_mV"],
                       inverse_dynamics_correlation=ceiling.get(float(s["hand_load_kg"]), {}).get(r["muscle_group"]))
@@ -194,14 +195,15 @@ def summary_markdown(table: pd.DataFrame, coco: pd.DataFrame, torque_ranges: dic
 
 
 def _tracking_words(solves: pd.DataFrame) -> str:
-    """How the solves priced tracking against the load (emg.tracking), when their stats say."""
+    """How the solves priced their terms against the load (emg.tracking), when their stats say."""
     if "tracking" not in solves or solves["tracking"].isna().all():
         return ""
     factors = solves.drop_duplicates("hand_load_kg").sort_values("hand_load_kg")
     if (solves["tracking"] == "calibrated").all():
         return ", p_T as calibrated at every hand load (emg.tracking: calibrated)"
-    return ("; p_T times the load's torque scale squared (emg.tracking: torque_scaled): " + ", ".join(
-        f"x{f:.3g} at {m:g} kg" for m, f in zip(factors["hand_load_kg"], factors["p_T_factor"])))
+    return ("; each weight times s^(2 - its term's degree in the forces), s the load's torque scale (emg.tracking: "
+            "torque_scaled; p_T times s², Crowninshield's and Wen's p_Mu times s): " + ", ".join(
+                f"s {np.sqrt(f):.3g} at {m:g} kg" for m, f in zip(factors["hand_load_kg"], factors["p_T_factor"])))
 
 
 def ceiling_sentence(ceiling: dict[float, dict[str, float]]) -> str:
