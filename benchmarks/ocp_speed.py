@@ -9,7 +9,8 @@ rows carry more than the table: constraints, every repeat's solve time and statu
 call, the weights.
 
     .venv/bin/python benchmarks/ocp_speed.py [--tasks efe] [--models aom amm] [--costs cr fo wen]
-                                             [--intervals 50] [--repeat 5] [--cold-cache] [--json PATH]
+                                             [--initial-forces floor elbow_sharing] [--intervals 50]
+                                             [--repeat 5] [--cold-cache] [--json PATH]
 
 --cold-cache compiles the point functions into a fresh cache (the first build on a machine); by default the
 shared cache (~/.cache/exomuscle or $EXOMUSCLE_CACHE) is used, as a pipeline job would.
@@ -31,7 +32,7 @@ from exomuscle.core.config import load_config  # noqa: E402
 from exomuscle.core.resources import REPO_ROOT  # noqa: E402
 from exomuscle.ocp.study_models import build  # noqa: E402
 
-COLUMNS = [("task", 5), ("model", 5), ("cost", 4), ("intervals", 9), ("variables", 9), ("iterations", 10),
+COLUMNS = [("task", 5), ("model", 5), ("cost", 4), ("forces guess", 13), ("intervals", 9), ("variables", 9), ("iterations", 10),
            ("build s", 7), ("solve s", 7), ("s/iteration", 11), ("status", 24)]
 
 
@@ -56,10 +57,10 @@ def variants(models: list[str], costs: list[str]) -> list[tuple[str, str]]:
     return out
 
 
-def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat: int) -> dict:
+def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat: int, guess: str) -> dict:
     variant = "aom" if model == "aom" else f"{model}-{cost}"
     solver_cfg = {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
-    solver_cfg["n_intervals"] = n_intervals
+    solver_cfg["n_intervals"], solver_cfg["initial_forces"] = n_intervals, guess
     ocp = build(study_inputs(config, task), variant, solver_cfg, config["muscles"], config["recordings"]["lab_up_axis"],
                 config["dynamics"]["gravity_m_s2"])
     w = config["ocp"]["study_weights"][variant]
@@ -69,7 +70,7 @@ def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat
     calls = {k: stats.get(f"t_wall_nlp_{k}", 0.0) / max(stats.get(f"n_call_nlp_{k}", 0), 1)
              for k in ("hess_l", "jac_g")}
     solve_s = statistics.median(walls)
-    return {"task": task, "model": model, "cost": cost, "n_intervals": n_intervals, "variables": ocp.nlp_size[0],
+    return {"task": task, "model": model, "cost": cost, "initial_forces": guess, "n_intervals": n_intervals, "variables": ocp.nlp_size[0],
             "constraints": ocp.nlp_size[1], "iterations": sols[-1].iterations, "build_s": ocp.build_s,
             "solve_s": solve_s, "s_per_iteration": solve_s / max(sols[-1].iterations, 1),
             "status": sols[-1].status, "statuses": sorted({s.status for s in sols}), "solve_s_all": walls,
@@ -78,7 +79,7 @@ def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat
 
 
 def print_row(row: dict) -> None:
-    values = [row["task"], row["model"], row["cost"], row["n_intervals"], row["variables"], row["iterations"],
+    values = [row["task"], row["model"], row["cost"], row["initial_forces"], row["n_intervals"], row["variables"], row["iterations"],
               f"{row['build_s']:.2f}", f"{row['solve_s']:.2f}", f"{row['s_per_iteration']:.3f}", row["status"]]
     print(" ".join(f"{v!s:>{w}}" for v, (_, w) in zip(values, COLUMNS)), flush=True)
 
@@ -88,6 +89,8 @@ def main() -> None:
     parser.add_argument("--tasks", nargs="+", default=["efe"])
     parser.add_argument("--models", nargs="+", default=["aom", "amm"], choices=["aom", "amm"])
     parser.add_argument("--costs", nargs="+", default=["cr", "fo", "wen"], choices=["cr", "fo", "wen"])
+    parser.add_argument("--initial-forces", nargs="+", choices=["floor", "elbow_sharing"], default=None,
+                        help="the forces' initial guesses to solve from (ocp.initial_forces; default the config's)")
     parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
@@ -106,8 +109,9 @@ def main() -> None:
         print(" ".join(f"{name:>{w}}" for name, w in COLUMNS))
         for task in args.tasks:
             for model, cost in variants(args.models, args.costs):
-                rows.append(run(config, task, model, cost, args.intervals, args.repeat))
-                print_row(rows[-1])
+                for guess in args.initial_forces or [config["ocp"]["initial_forces"]]:
+                    rows.append(run(config, task, model, cost, args.intervals, args.repeat, guess))
+                    print_row(rows[-1])
     record.write(args.json, "ocp_speed", rows)
 
 

@@ -357,6 +357,11 @@ properties:
         type: integer
         enum: [1, 2]
         default: 2
+      initial_forces:
+        description: "The forces' initial guess (exomuscle.ocp.study_models.INITIAL_FORCES): floor, every muscle at 1 % of F_max and the generalised forces carrying inverse dynamics; elbow_sharing, the elbow's inverse-dynamics torque shared among the muscles of its sign as Crowninshield's optimum on the elbow alone would (F proportional to d PCSA^2), the generalised forces carrying the rest. A guess changes IPOPT's path, so the iterations and, for Wen's non-convex cost, the local minimum (benchmarks/ocp_speed.py --initial-forces)."
+        type: string
+        enum: [floor, elbow_sharing]
+        default: floor
       points_per_job:
         description: Design points one Snakemake job solves with one NLP build (1 for the widest fan-out on a cluster, more to amortise the build on one machine).
         type: integer

@@ -39,8 +39,9 @@ def test_the_muscles_carry_the_inverse_dynamics_torque_up_to_the_final_state(mod
 
 @pytest.fixture(scope="module")
 def small_amm(model, efe_data):
-    """A 4-interval Crowninshield problem, on CasADi's VM."""
-    return prepare_ocp(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=4, codegen=False))
+    """A 4-interval Crowninshield problem, on CasADi's VM, its force-rate term on first differences."""
+    return prepare_ocp(model, efe_data, OCPSettings(model="amm", cost="cr", n_intervals=4, codegen=False,
+                                                    force_rate_order=1))
 
 
 @pytest.mark.parametrize("controls", ["linear", "alternating"])

@@ -52,6 +52,12 @@ from exomuscle.ocp.roughness import roughness
 from exomuscle.ocp.task_data import TaskData
 
 ELBOW = "elbow_flexion"
+# The forces' initial guess: `floor`, every muscle at 1 % of F_max and the generalised forces carrying inverse
+# dynamics; `elbow_sharing`, the elbow's inverse-dynamics torque shared among the muscles that produce its sign as
+# Crowninshield's optimum on the elbow alone shares it (F ∝ d·PCSA², StudyModel.elbow_sharing), the generalised
+# forces carrying the rest.
+INITIAL_FORCES = ("floor", "elbow_sharing")
+FORCE_FLOOR = 0.01  # of F_max: the floor guess, and the least force of the elbow-sharing one
 WEN_TORQUES = ("inverse_dynamics", "control")
 WEN_HESSIANS = ("convex", "exact")
 # Wen's cost is not convex (a cube root of a sum of cubes, flat in the forces); with its exact Hessian IPOPT
@@ -88,7 +94,8 @@ class OCPSettings(Transcription):
     velocity_bound: float = 20.0     # rad/s
     torque_bound: float = 500.0      # N·m
     force_rate_weight: float = 1e-3  # p_dF of the force-rate term dF = ∫ Σ (Ḟ/F_max)² dt (s⁻¹) at STUDY_P_MU; AMM only
-    force_rate_order: int = 1  # 1: first differences of F; 2: second differences (parts.RateTerm)
+    force_rate_order: int = 2  # 1: first differences of F; 2: second differences (parts.RateTerm)
+    initial_forces: str = "floor"  # the forces' initial guess: INITIAL_FORCES
     # β of the named coordinates in Q = ∫ Σ β Q_H² (the others keep theirs): the sizing's option of pricing only the
     # joints the device assists (exo.sizing.torque_weights); empty in every study model
     torque_weights: dict[str, float] = field(default_factory=dict)
@@ -100,6 +107,8 @@ class OCPSettings(Transcription):
             raise ValueError(f"muscle cost {self.cost!r} is not one of {COSTS}")
         if self.wen_torque not in WEN_TORQUES:
             raise ValueError(f"wen_torque {self.wen_torque!r} is not one of {WEN_TORQUES}")
+        if self.initial_forces not in INITIAL_FORCES:
+            raise ValueError(f"initial_forces {self.initial_forces!r} is not one of {INITIAL_FORCES}")
         if self.wen_hessian not in WEN_HESSIANS:
             raise ValueError(f"wen_hessian {self.wen_hessian!r} is not one of {WEN_HESSIANS}")
         if self.derivatives == "plain" and self.model == "amm" and self.cost == "wen" and self.wen_hessian != "exact":
@@ -195,7 +204,7 @@ class StudyModel:
     def joint_torque_part(self) -> Part:
         names, bound = tuple(self.names), self.settings.torque_bound
         beta = self.prices
-        torques = ControlBlock("Q_H", names, -bound, bound, lambda s: s["tau"],
+        torques = ControlBlock("Q_H", names, -bound, bound, lambda smp: self.initial_split(smp)[1],
                                columns=tuple(f"{n}_torque" for n in names),
                                sto_columns=tuple(f"{n}_moment" for n in names))
         term = Term("Q", "p_Q", lambda pt: ca.sum1(beta * pt["Q_H"] ** 2))
@@ -206,7 +215,7 @@ class StudyModel:
     def muscle_part(self) -> Part:
         s = self.settings
         fmax, pcsa = self.fmax, self.pcsa
-        forces = ControlBlock("F_M", tuple(MUSCLES), 0.0, fmax, lambda smp: np.tile(0.01 * fmax, (len(smp["time"]), 1)),
+        forces = ControlBlock("F_M", tuple(MUSCLES), 0.0, fmax, lambda smp: self.initial_split(smp)[0],
                               columns=tuple(MUSCLES), sto_columns=tuple(MUSCLES))
         newton = None
         rate = RateTerm("dF", "p_dF", "F_M", scale=fmax, default=s.force_rate_per_p_mu, relative_to="p_Mu",
@@ -220,6 +229,28 @@ class StudyModel:
         applied = Dynamics("muscles", APPLIED, lambda pt: self.geometry.moment_arms(pt["q"]).T @ pt["F_M"])
         return Part("muscles", controls=(forces,), terms=(term,), rate_terms=(rate,), dynamics=(applied,),
                     responses=(self.muscle_responses, self.sharing_responses))
+
+    def initial_split(self, smp) -> tuple[np.ndarray | None, np.ndarray]:
+        """The initial guess of the forces (K, 7) and of the generalised forces (K, n) at the task data `smp`: the
+        generalised forces carry what the guessed forces leave of inverse dynamics (forces None without muscles)."""
+        tau = np.asarray(smp["tau"], float)
+        if not self.muscles:
+            return None, tau
+        if self.settings.initial_forces == "floor":
+            return np.tile(FORCE_FLOOR * self.fmax, (tau.shape[0], 1)), tau
+        forces, arms = self.elbow_sharing(np.asarray(smp["q"], float), tau[:, self.elbow])
+        return forces, tau - np.einsum("kmn,km->kn", arms, forces)
+
+    def elbow_sharing(self, q: np.ndarray, elbow_torque: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Crowninshield's optimum on the elbow alone at each sample: min Σ (F_i/PCSA_i)² with Σ d_i F_i = τ and
+        F ≥ 0 gives F_i = λ d_i PCSA_i² over the muscles whose moment arm d_i has τ's sign (λ = τ / Σ d_i² PCSA_i²),
+        bounded to [FORCE_FLOOR F_max, F_max]. Returns the forces (K, 7) and the moment arms (K, 7, n)."""
+        arms = np.stack([np.asarray(self.geometry.moment_arms(qk)).reshape(len(MUSCLES), self.n) for qk in q])
+        d = arms[:, :, self.elbow]
+        share = np.where(d * np.sign(elbow_torque)[:, None] > 0, d * self.pcsa**2, 0.0)
+        denominator = np.sum(share * d, axis=1)
+        lam = np.divide(elbow_torque, denominator, out=np.zeros_like(elbow_torque), where=denominator > 0)
+        return np.clip(lam[:, None] * share, FORCE_FLOOR * self.fmax, self.fmax), arms
 
     def _wen_torque(self, pt):
         """The elbow torque in Wen's x_s: the identified one, or the residual control Q_H,E."""
@@ -327,7 +358,8 @@ def solver_settings(variant: str, solver_cfg: dict, muscles_cfg: dict) -> OCPSet
                        velocity_bound=solver_cfg["bounds"]["velocity_rad_s"],
                        torque_bound=solver_cfg["bounds"]["torque_nm"], ipopt=dict(solver_cfg["ipopt"]),
                        force_rate_weight=solver_cfg.get("force_rate_weight", OCPSettings.force_rate_weight),
-                       force_rate_order=solver_cfg.get("force_rate_order", OCPSettings.force_rate_order))
+                       force_rate_order=solver_cfg.get("force_rate_order", OCPSettings.force_rate_order),
+                       initial_forces=solver_cfg.get("initial_forces", OCPSettings.initial_forces))
 
 
 def build(inputs: dict, variant: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
