@@ -1,9 +1,10 @@
 """How the EMG solves' weighting rule (config emg.tracking) and the force-rate term change the loaded box lift.
 
 For every cost and hand load of a finished real-data EMG stage (results/tasks/<study>/emg/), the pipeline's OCP is
-solved under four settings: `calibrated` (the calibrated weights as they are), `torque_scaled` (each weight times
-the load's torque scale to the power 2 minus its term's degree, the default), `ts, 1st diff` (the same with the
-force-rate term on first differences, ocp.force_rate_order 1) and `ts, no dF` (without the force-rate term). The
+solved under five settings: `calibrated` (the calibrated weights as they are), `torque_scaled` (each weight times
+the load's torque scale to the power 2 minus its term's degree, the default), `ts, p_T only` (p_T alone scaled,
+the rule before), `ts, 1st diff` (the force-rate term on first differences, ocp.force_rate_order 1) and
+`ts, no dF` (without the force-rate term). The
 calibrated weights are read from the bare arm's solve (load 0, where both rules agree). Per solve: status,
 iterations, RMSE_traj, rRMSE_Q, the antagonist share of the elbow moment, the peak activation, the largest
 roughness of an active muscle, and Pearson r of each group's summed force against its EMG envelope.
@@ -38,9 +39,11 @@ from exomuscle.muscles.definition import MUSCLES, load_parameters  # noqa: E402
 from exomuscle.ocp.results import acting_controls, control_table, responses, state_table  # noqa: E402
 from exomuscle.ocp.study_models import build, solver_settings  # noqa: E402
 
-# (label, emg.tracking, ocp.force_rate_order or None for the config's, without the force-rate term)
-SETTINGS = (("calibrated", "calibrated", None, False), ("torque_scaled", "torque_scaled", None, False),
-            ("ts, 1st diff", "torque_scaled", 1, False), ("ts, no dF", "torque_scaled", None, True))
+# (label, emg.tracking, ocp.force_rate_order or None for the config's, without the force-rate term, p_Mu as
+# calibrated: the rule before it kept every term's balance, p_T alone scaled)
+SETTINGS = (("calibrated", "calibrated", None, False, False), ("torque_scaled", "torque_scaled", None, False, False),
+            ("ts, p_T only", "torque_scaled", None, False, True), ("ts, 1st diff", "torque_scaled", 1, False, False),
+            ("ts, no dF", "torque_scaled", None, True, False))
 COLUMNS = [("cost", 4), ("load kg", 7), ("setting", 20), ("iter", 4), ("RMSE mm", 7), ("rRMSE_Q %", 9),
            ("antag %", 7), ("peak act", 8), ("rough", 5), ("r biceps", 8), ("r triceps", 9), ("status", 16)]
 
@@ -72,15 +75,18 @@ def main() -> None:
                 inputs = {"kinematics": str(folder / "kinematics.csv"), "torques": str(folder / "torques.csv"),
                           "thorax": str(emg_dir / "kinematics" / "thorax_pose.csv"),
                           "model": str(folder / "model.json")}
-                orders = {o or solver["force_rate_order"] for _, _, o, _ in SETTINGS}
+                orders = {o or solver["force_rate_order"] for _, _, o, _, _ in SETTINGS}
                 ocps = {o: build(inputs, f"amm-{cost}", {**solver, "force_rate_order": o}, muscles,
                                  config["recordings"]["lab_up_axis"], config["dynamics"]["gravity_m_s2"])
                         for o in sorted(orders)}
                 scale = torque_scale(inputs["torques"], str(emg_dir / "load_0" / "torques.csv"))
                 p_dF = solver_settings(f"amm-{cost}", solver, muscles).force_rate_per_p_mu * calibrated["p_Mu"]
-                for label, rule, order, no_rate in SETTINGS:
+                for label, rule, order, no_rate, calibrated_p_mu in SETTINGS:
                     weights, _ = tracked_weights(calibrated, rule, scale, cost, 0.0 if no_rate else p_dF)
-                    sol = ocps[order or solver["force_rate_order"]].solve(weights)
+                    if calibrated_p_mu:
+                        weights["p_Mu"] = calibrated["p_Mu"]
+                    ocp = ocps[order or solver["force_rate_order"]]
+                    sol = ocp.solve(weights)
                     stats = responses(ocp, sol)
                     forces = acting_controls(state_table(ocp, sol), control_table(ocp, sol), list(MUSCLES))
                     r = {g["muscle_group"]: g["correlation"] for g in group_rows(emg, forces, fmax, cmp)}

@@ -27,8 +27,8 @@ CASES = {
     "amm-cr-interval": ("amm-cr", {"controls": "interval"}, STUDY_WEIGHTS["amm-cr"]),
     "amm-fo": ("amm-fo", {}, STUDY_WEIGHTS["amm-fo"]),
     "amm-wen": ("amm-wen", {}, STUDY_WEIGHTS["amm-wen"]),
-    # Wen's x_s from the residual Q_H,E: with the force-rate term the convex Newton model (F only) stops with
-    # Error_In_Step_Computation after 1186 iterations here; the exact Hessian converges in 82
+    # Wen's x_s from the residual Q_H,E: with the force-rate term on first differences the convex Newton model
+    # (F only) stopped with Error_In_Step_Computation here; the exact Hessian converges
     "amm-wen-control-torque": ("amm-wen", {"wen_torque": "control", "wen_hessian": "exact"}, STUDY_WEIGHTS["amm-wen"]),
 }
 EXACT, SOLVER, FORCE = tolerance(), tolerance(rel=1e-6, abs=1e-12), tolerance(abs=1e-3)
