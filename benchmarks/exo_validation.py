@@ -1,12 +1,12 @@
 """Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
 each; with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
-multiplies it) with compliant braces (exo.compliant) in place of the rigid body cuts, each started from the rigid
+multiplies it) with compliant braces (exo.device.compliant) in place of the rigid body cuts, each started from the rigid
 braces' solution through exo.bushing's continuation as the pipeline's solves are, and the figures that compare them
 (C, the muscles' elbow torque, the braces' deflection).
 
-Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`, `exomuscle.exo.validation.build`
-with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
+Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`,
+`exomuscle.exo.validation.solve.build` with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
 runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It reads the default study's kinematics and
 customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
 
@@ -31,12 +31,11 @@ from pathlib import Path  # noqa: E402
 import record  # noqa: E402
 from exomuscle.core.config import load_config  # noqa: E402
 from exomuscle.core.resources import REPO_ROOT  # noqa: E402
-from exomuscle.exo.compliant import Bushing  # noqa: E402
-from exomuscle.exo.definition import Device  # noqa: E402
-from exomuscle.exo.validation import build as build_with_device  # noqa: E402
-from exomuscle.exo.validation import rms, with_motors  # noqa: E402
+from exomuscle.exo.device.compliant import Bushing  # noqa: E402
+from exomuscle.exo.device.definition import Device  # noqa: E402
+from exomuscle.exo.validation.solve import build as build_with_device  # noqa: E402
+from exomuscle.exo.validation.solve import load_task, rms, with_motors  # noqa: E402
 from exomuscle.ocp.study_models import prepare_ocp, solver_settings  # noqa: E402
-from exomuscle.exo.validation import load_task  # noqa: E402
 from ocp_speed import study_inputs  # noqa: E402
 
 COLUMNS = [("task", 5), ("cost", 4), ("device", 11), ("intervals", 9), ("variables", 9), ("constraints", 11),

@@ -1207,7 +1207,7 @@ properties:
           elbow_flexion: {$ref: "#/$defs/axis_offset", description: "Offset of the device's elbow_flexion axis."}
           pro_sup: {$ref: "#/$defs/axis_offset", description: "Offset of the device's pro_sup axis."}
       initial_dimensions_m:
-        description: Initial dimensions set directly (name -> value in m, the angle in rad) instead of their ratio of the subject's measurements (exo.dimensions.DIMENSIONS names them); empty uses every ratio.
+        description: Initial dimensions set directly (name -> value in m, the angle in rad) instead of their ratio of the subject's measurements (exo.device.dimensions.DIMENSIONS names them); empty uses every ratio.
         type: object
         additionalProperties: {type: number, description: "A dimension's initial value (m, or rad for the angle)."}
         default: {}
@@ -1228,7 +1228,7 @@ properties:
             minimum: 0
             default: 1.0
           alpha:
-            description: The eight distances' coefficients alpha (d1..d8, exo.proximity), the study's 1 and 5 for the shoulder's d6-d7.
+            description: The eight distances' coefficients alpha (d1..d8, exo.customisation.proximity), the study's 1 and 5 for the shoulder's d6-d7.
             type: array
             items: {type: number, minimum: 0}
             minItems: 8
@@ -1295,7 +1295,7 @@ properties:
                 default: SCAP_TS
             default: {c7: C7, ts: SCAP_TS}
           volumes:
-            description: The collision model (exo.proximity.BodyVolumes); ratios are of the subject's shoulder half-width (torso) and humerus or forearm length.
+            description: The collision model (exo.customisation.proximity.BodyVolumes); ratios are of the subject's shoulder half-width (torso) and humerus or forearm length.
             type: object
             additionalProperties: false
             default: {}
@@ -1476,18 +1476,18 @@ properties:
             type: boolean
             default: true
           braces:
-            description: "The brace models each offset is solved with - rigid (the body cuts of exo.loop) and bushing (compliant braces, exomuscle.exo.compliant, with exo.bushing's stiffness). The bushing solves go to results/exo/<study>/misalignment/bushing/<axis>/<offset>/<task>/<cost>/, the aligned one included, and their rows in misalignment.csv carry braces bushing - how much of the effect the rigid braces create."
+            description: "The brace models each offset is solved with - rigid (the body cuts of exo.device.loop) and bushing (compliant braces, exomuscle.exo.device.compliant, with exo.bushing's stiffness). The bushing solves go to results/exo/<study>/misalignment/bushing/<axis>/<offset>/<task>/<cost>/, the aligned one included, and their rows in misalignment.csv carry braces bushing - how much of the effect the rigid braces create."
             type: array
             items: {type: string, enum: [rigid, bushing]}
             minItems: 1
             uniqueItems: true
             default: [rigid]
           cross_starts:
-            description: "With braces naming bushing, solve each compliant point again from every compliant solution of the points sharing a group with it (the aligned point shares every group; its own solution included) and keep the converged one of lowest objective (exomuscle.exo.compliant, CompliantBraces.best_of) - with soft braces the objective is flat across force sharings and one start lands in one of several optima. The kept solves go to results/exo/<study>/misalignment/bushing_crossed/<axis>/<offset>/<task>/<cost>/ and take the bushing rows of misalignment.csv; stats.json's started_from lists every start with its status, iterations and objective. Each start is one more warm-started solve - the aligned point has every point's solution as a start, an offset those of its group and the aligned one."
+            description: "With braces naming bushing, solve each compliant point again from every compliant solution of the points sharing a group with it (the aligned point shares every group; its own solution included) and keep the converged one of lowest objective (exomuscle.exo.device.compliant, CompliantBraces.best_of) - with soft braces the objective is flat across force sharings and one start lands in one of several optima. The kept solves go to results/exo/<study>/misalignment/bushing_crossed/<axis>/<offset>/<task>/<cost>/ and take the bushing rows of misalignment.csv; stats.json's started_from lists every start with its status, iterations and objective. Each start is one more warm-started solve - the aligned point has every point's solution as a start, an offset those of its group and the aligned one."
             type: boolean
             default: false
       bushing:
-        description: "Compliant braces (exomuscle.exo.compliant) - each brace a linear six-degree-of-freedom bushing, as OpenSim's BushingForce, in the segment's frame (x anterior, y along the segment towards proximal, z lateral in the neutral pose). The default stiffness is the upper-arm physical human-exoskeleton interface of Schiebl et al. 2025 (Sensors 25(15) 4605, Appendix B.1, subject-group linear regressions, the mean of the two directions of each axis) - translation caudo-cranial (x in overhead postures) 3.2 and 4.2 N/mm, disto-proximal (y) 2.4 and 2.1, latero-medial (z) 3.5 and 2.8; rotation 0.18 and 0.19, 0.03 and 0.04, 0.22 and 0.20 N·m per degree. The forearm brace gets the same figures (no forearm measurement at hand). The deflection is quasi-static (exomuscle.exo.compliant says why), so the bushing has no damping."
+        description: "Compliant braces (exomuscle.exo.device.compliant) - each brace a linear six-degree-of-freedom bushing, as OpenSim's BushingForce, in the segment's frame (x anterior, y along the segment towards proximal, z lateral in the neutral pose). The default stiffness is the upper-arm physical human-exoskeleton interface of Schiebl et al. 2025 (Sensors 25(15) 4605, Appendix B.1, subject-group linear regressions, the mean of the two directions of each axis) - translation caudo-cranial (x in overhead postures) 3.2 and 4.2 N/mm, disto-proximal (y) 2.4 and 2.1, latero-medial (z) 3.5 and 2.8; rotation 0.18 and 0.19, 0.03 and 0.04, 0.22 and 0.20 N·m per degree. The forearm brace gets the same figures (no forearm measurement at hand). The deflection is quasi-static (exomuscle.exo.device.compliant says why), so the bushing has no damping."
         type: object
         additionalProperties: false
         default: {}
@@ -1512,7 +1512,7 @@ properties:
             items: {type: number, exclusiveMinimum: 1}
             default: [100.0, 10.0]
       sizing:
-        description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing*): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
+        description: "The dynamic sizing (Eq. 5.4-5.6, Table 5.1, exomuscle.exo.sizing): the arm-only model with the customised device, motor torques as controls and, in a trial that mounts springs, their stiffness, rest angle and gas-spring force as time-invariant decision variables; one job per trial (sizing/<trial>.json), then sizing.csv (one row per trial) and sizing_tasks.csv. Each of exo.tasks is solved on its own. Target `snakemake exo_sizing`."
         type: object
         additionalProperties: false
         default: {}
@@ -1581,7 +1581,7 @@ properties:
               rest_angle_rad: {description: "[low, high] torsion-spring rest angle (rad).", type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-3.1416, 3.1416]}
               gas_force_n: {description: "[low, high] tension gas-spring force (N).", type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2, default: [0.0, 300.0]}
           selection:
-            description: "The sizing by selection (exo.sizing_selection): S1's springs, the smallest of the tasks' optima rounded down to a step (the rest angle to the nearest); S2's motors, the lightest catalogue model whose nominal torque and torque-speed line carry the demand by the margin."
+            description: "The sizing by selection (exo.sizing.selection): S1's springs, the smallest of the tasks' optima rounded down to a step (the rest angle to the nearest); S2's motors, the lightest catalogue model whose nominal torque and torque-speed line carry the demand by the margin."
             type: object
             additionalProperties: false
             default: {}

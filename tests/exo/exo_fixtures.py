@@ -2,9 +2,9 @@
 user (humerus fixed to the thorax, one elbow coordinate about z) with the elbow module alone."""
 import numpy as np
 import pytest
-from exomuscle.exo.architecture import Landmarks, elbow_only_device, study_device
-from exomuscle.exo.loop import Loop
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.architecture import Landmarks, elbow_only_device, study_device
+from exomuscle.exo.device.loop import Loop
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.model.definition import BodyInertia, Coordinate, Joint, Model
 from exomuscle.model.symbolic import SymbolicModel
 

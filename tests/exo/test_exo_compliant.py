@@ -1,15 +1,15 @@
-"""Compliant braces (exo.compliant): the four-bar's linear coupling, the bushings' forces as the gradient of their
-potential (finite differences), and, as the bushings stiffen, the user's load tending to the rigid coordinate
-partitioning's Bᵀ(ID_e − S Q_A − Q_springs) (exo.loop, an independent implementation)."""
+"""Compliant braces (exo.device.compliant): the four-bar's linear coupling, the bushings' forces as the gradient of
+their potential (finite differences), and, as the bushings stiffen, the user's load tending to the rigid coordinate
+partitioning's Bᵀ(ID_e − S Q_A − Q_springs) (exo.device.loop, an independent implementation)."""
 import dataclasses
 
 import casadi as ca
 import numpy as np
 import pytest
 from exo_fixtures import GRAVITY, study  # noqa: F401  (fixture)
-from exomuscle.exo.architecture import DIRECT, study_device
-from exomuscle.exo.compliant import STIFFNESS, Bushing, CompliantBraces, internal_coupling, rotation_deg
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.architecture import DIRECT, study_device
+from exomuscle.exo.device.compliant import STIFFNESS, Bushing, CompliantBraces, internal_coupling, rotation_deg
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.ocp.parts import APPLIED, Point
 from exomuscle.recordings.synthetic import joint_trajectory
 
@@ -133,7 +133,7 @@ def test_in_the_ocp_stiff_bushings_give_the_rigid_braces_solution(study, model, 
     """AOM + the device on E.FE (4 intervals): with bushings 1000 times the measured stiffness the user's torques and
     the motor torques are the rigid braces' to within 0.1 % of their RMS (the quasi-static bushings tend to the rigid
     body cuts); with the measured stiffness the solve converges too, and the braces deflect by millimetres."""
-    from exomuscle.exo.part import device_part
+    from exomuscle.exo.device.part import device_part
     from exomuscle.ocp.engine import OCP
     from exomuscle.ocp.study_models import OCPSettings, StudyModel
 
@@ -184,7 +184,7 @@ def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimu
     """AMM, Crowninshield, the study's weights, E.FE on 6 intervals, measured stiffness: from the declared initial
     guess IPOPT ends in a local optimum (C 69 %); started from the rigid braces' solution (CompliantBraces.
     warm_start, what the pipeline does) it ends lower (C 48 %), in fewer iterations."""
-    from exomuscle.exo.part import device_part
+    from exomuscle.exo.device.part import device_part
     from exomuscle.ocp.engine import OCP
     from exomuscle.ocp.study_models import OCPSettings, StudyModel
 

@@ -4,14 +4,14 @@ clear of the body."""
 import casadi as ca
 import numpy as np
 import pytest
-from exomuscle.exo.architecture import parametric_device, study_device
-from exomuscle.exo.assembly import check_assembly
-from exomuscle.exo.customisation import Customisation, CustomisationSettings, cut_errors
-from exomuscle.exo.dimensions import DIMENSIONS, dimension_values, initial_dimensions
-from exomuscle.exo.loop import Loop
-from exomuscle.exo.proximity import BodyVolumes
-from exomuscle.exo.stage import customised_dimensions, subsample
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.customisation.problem import Customisation, CustomisationSettings, cut_errors
+from exomuscle.exo.customisation.proximity import BodyVolumes
+from exomuscle.exo.customisation.stage import customised_dimensions, subsample
+from exomuscle.exo.device.architecture import parametric_device, study_device
+from exomuscle.exo.device.assembly import check_assembly
+from exomuscle.exo.device.dimensions import DIMENSIONS, dimension_values, initial_dimensions
+from exomuscle.exo.device.loop import Loop
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.recordings.synthetic import joint_trajectory
 
 NAMES = list(DIMENSIONS)
@@ -106,7 +106,7 @@ def test_continuity_bounds_the_yaw_joints_step_between_a_tasks_frames(model, sym
     """Two frames of ES far apart, every dimension fixed (each frame's penalised closure alone): free, the yaw chain
     turns between them by more than 0.05 rad; with continuity_max_step 0.01 rad it turns by at most that, and with
     the two frames in different tasks (segments [1, 1]) the bound does not apply."""
-    from exomuscle.exo.dimensions import initial_dimensions as dims_of
+    from exomuscle.exo.device.dimensions import initial_dimensions as dims_of
 
     l0 = np.array(list(dimension_values(dims_of(model)).values()))
     _, q_task = joint_trajectory(model, "es", 100.0)

@@ -4,8 +4,8 @@ case (analytic), the device's gravity load on the user by hand, and a misaligned
 import numpy as np
 import pytest
 from exo_fixtures import GRAVITY, planar, study  # noqa: F401  (fixture)
-from exomuscle.exo.dimensions import Alignment, AxisOffset
-from exomuscle.exo.loop import brace_wrenches
+from exomuscle.exo.device.dimensions import Alignment, AxisOffset
+from exomuscle.exo.device.loop import brace_wrenches
 from exomuscle.model.definition import BodyInertia
 from exomuscle.model.numeric import body_poses
 from exomuscle.recordings.synthetic import joint_trajectory
@@ -152,9 +152,9 @@ def test_a_misaligned_elbow_axis_is_absorbed_and_leaks_motor_torque_to_other_coo
     coordinate, one to one. The elbow motor never reaches the shoulder or pro-sup: between two rigid braces its
     coordinate depends on the elbow angle alone (q9..q13 follow the pro-sup axis line, which only the elbow moves),
     so by virtual power its torque has nowhere else to go; its misalignment shows in the braces instead."""
-    from exomuscle.exo.architecture import study_device
-    from exomuscle.exo.loop import Loop
-    from exomuscle.exo.symbolic import SymbolicDevice
+    from exomuscle.exo.device.architecture import study_device
+    from exomuscle.exo.device.loop import Loop
+    from exomuscle.exo.device.symbolic import SymbolicDevice
 
     _, q = joint_trajectory(model, "efe", 100.0)
     q = q[::10]

@@ -5,11 +5,12 @@ import numpy as np
 import pandas as pd
 import pytest
 from exo_fixtures import study  # noqa: F401  (fixture)
-from exomuscle.exo.architecture import study_device
-from exomuscle.exo.definition import Device
-from exomuscle.exo.dimensions import Alignment, AxisOffset
-from exomuscle.exo.loop import Loop
-from exomuscle.exo.misalignment import (
+from exomuscle.exo.device.architecture import study_device
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.dimensions import Alignment, AxisOffset
+from exomuscle.exo.device.loop import Loop
+from exomuscle.exo.device.symbolic import SymbolicDevice
+from exomuscle.exo.misalignment.sweep import (
     ZERO,
     SweepPoint,
     against_thesis,
@@ -20,7 +21,6 @@ from exomuscle.exo.misalignment import (
     sweep_points,
     swept_alignment,
 )
-from exomuscle.exo.symbolic import SymbolicDevice
 from exomuscle.recordings.synthetic import joint_trajectory
 
 ELBOW = {"roles": ["elbow_flexion"], "translation_direction": [0.0, 2.0, 0.0], "rotation_axis": [0.0, 0.0, 3.0]}

@@ -3,10 +3,10 @@ tasks (neither over- nor under-constrained, the loop closed to Newton's toleranc
 import numpy as np
 import pytest
 from exo_fixtures import study  # noqa: F401  (fixture)
-from exomuscle.exo.architecture import DIRECT, study_device
-from exomuscle.exo.assembly import check_assembly
-from exomuscle.exo.definition import Device
-from exomuscle.exo.dimensions import DIMENSIONS, anthropometry, initial_dimensions
+from exomuscle.exo.device.architecture import DIRECT, study_device
+from exomuscle.exo.device.assembly import check_assembly
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.dimensions import DIMENSIONS, anthropometry, initial_dimensions
 from exomuscle.recordings.synthetic import joint_trajectory
 
 

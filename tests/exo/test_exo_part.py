@@ -5,7 +5,7 @@ import casadi as ca
 import numpy as np
 import pytest
 from exo_fixtures import GRAVITY, study  # noqa: F401  (fixture)
-from exomuscle.exo.part import device_part
+from exomuscle.exo.device.part import device_part
 from exomuscle.ocp.parts import APPLIED, REQUIRED, Point
 from exomuscle.ocp.study_models import OCPSettings, StudyModel
 from exomuscle.recordings.synthetic import joint_trajectory

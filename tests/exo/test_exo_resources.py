@@ -3,8 +3,8 @@ the breakdown's sums against the study's 3.5 kg and 22 %, and links' inertias th
 import numpy as np
 import pytest
 from exo_fixtures import study  # noqa: F401  (fixture)
-from exomuscle.exo.masses import STUDY_DEVICE_MASS_KG, STUDY_MOTOR_SHARE, load_breakdown, shape_volume, summary
-from exomuscle.exo.motors import NOMINAL_FRACTION_OF_STALL, catalogue_model, load_catalogue
+from exomuscle.exo.device.masses import STUDY_DEVICE_MASS_KG, STUDY_MOTOR_SHARE, load_breakdown, shape_volume, summary
+from exomuscle.exo.device.motors import NOMINAL_FRACTION_OF_STALL, catalogue_model, load_catalogue
 
 # ../shared/exo/README.md (ROBOTIS e-manual, 12.0 V): mass kg, gear ratio, stall N·m, no-load rev/min
 STUDY_MOTORS = {"XH540-W270": (0.165, 272.5, 9.9, 39.0), "XM430-W350": (0.082, 353.5, 4.1, 46.0),
@@ -57,9 +57,9 @@ def test_link_inertias_are_physical_and_sum_to_the_device_mass(study):
 def test_segment_masses_follow_the_customised_lengths(model, study):
     """Every dimension 10 % longer: each bar along a segment weighs its table mass times its new length over the
     table's; nothing else changes (a customised device's links weigh what their lengths make them)."""
-    from exomuscle.exo.architecture import study_device
-    from exomuscle.exo.dimensions import initial_dimensions
-    from exomuscle.exo.masses import LENGTH_SHAPES
+    from exomuscle.exo.device.architecture import study_device
+    from exomuscle.exo.device.dimensions import initial_dimensions
+    from exomuscle.exo.device.masses import LENGTH_SHAPES
 
     device = study[0]
     dims = initial_dimensions(model)

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 import yaml
 from exo_fixtures import study  # noqa: F401  (fixture)
-from exomuscle.exo.masses import load_breakdown
-from exomuscle.exo.motors import load_catalogue
-from exomuscle.exo.sizing import SizingSettings, solve_task, task_figures, time_rms
-from exomuscle.exo.sizing_design import Trial
-from exomuscle.exo.sizing_device import trial_breakdown, trial_device
-from exomuscle.exo.sizing_selection import SelectionSteps, fits, motor_demand, select_motors, select_springs
-from exomuscle.exo.sizing_stage import decide, design
+from exomuscle.exo.device.masses import load_breakdown
+from exomuscle.exo.device.motors import load_catalogue
+from exomuscle.exo.sizing.design import Trial
+from exomuscle.exo.sizing.selection import SelectionSteps, fits, motor_demand, select_motors, select_springs
+from exomuscle.exo.sizing.solve import SizingSettings, solve_task, task_figures, time_rms
+from exomuscle.exo.sizing.stage import decide, design
+from exomuscle.exo.sizing.trial_device import trial_breakdown, trial_device
 
 CONFIG = Path(__file__).resolve().parents[2] / "config" / "config.yaml"
 JOINTS = ["shoulder_abduction", "shoulder_flexion", "elbow_flexion", "pro_sup"]
@@ -219,7 +219,7 @@ def test_the_time_rms_is_the_quadratures():
 def test_a_trial_with_free_springs_shares_them_over_its_tasks(study, model, efe_data, catalogue):
     """Two motions (the halves of E.FE, 2 intervals each) sized together: one elbow spring for both, recorded on
     each task; solved apart they would differ (shared_springs false gives one optimum per task)."""
-    from exomuscle.exo.sizing import solve_trial
+    from exomuscle.exo.sizing.solve import solve_trial
     from exomuscle.ocp.task_data import TaskData
 
     n, d = len(efe_data.time) // 2, efe_data

@@ -8,15 +8,15 @@ import numpy as np
 import pandas as pd
 import pytest
 from exo_fixtures import GRAVITY, planar, study  # noqa: F401  (fixture)
-from exomuscle.exo.dimensions import Alignment, AxisOffset
-from exomuscle.exo.validation import (
+from exomuscle.exo.device.dimensions import Alignment, AxisOffset
+from exomuscle.exo.validation.solve import (
     inverse_dynamics_with_device,
     motor_on_user,
     spurious_torques,
     user_torque_ratio_pct,
     with_motors,
 )
-from exomuscle.exo.validation_table import inverse_dynamics_row
+from exomuscle.exo.validation.table import inverse_dynamics_row
 from exomuscle.ocp.task_data import TaskData
 from exomuscle.recordings.synthetic import joint_trajectory
 from test_exo_loop import FOREARM_LINK, about_elbow
@@ -70,9 +70,9 @@ def test_an_aligned_device_has_no_spurious_torque_and_a_misaligned_one_has(model
     """Along E.FE at rest, unit torques on every motor: aligned, the forearm motors reach only their own coordinates
     (zero spurious torque to Newton's tolerance) and the elbow motor's 1 N·m reaches the elbow as 1 N·m; 5 mm and 5°
     off the elbow axis, the pro-sup motor loads the elbow."""
-    from exomuscle.exo.architecture import study_device
-    from exomuscle.exo.loop import Loop
-    from exomuscle.exo.symbolic import SymbolicDevice
+    from exomuscle.exo.device.architecture import study_device
+    from exomuscle.exo.device.loop import Loop
+    from exomuscle.exo.device.symbolic import SymbolicDevice
 
     _, q = joint_trajectory(model, "efe", 100.0)
     q = q[::20]
@@ -100,9 +100,9 @@ def test_crowninshields_forces_fall_toward_zero_as_the_motor_weight_falls(study,
     E.FE's fast flexion and the forces level off at 41 % of their first value): as p_A falls the motors take the
     elbow torque and the muscle forces fall, monotonically, toward zero (Cr never pays for a force the motors can
     replace); the spurious torques stay at the solver's tolerance."""
-    from exomuscle.exo.motors import MotorSpec
-    from exomuscle.exo.part import device_part
-    from exomuscle.exo.validation import solution_series, spurious_torque_rms_nm
+    from exomuscle.exo.device.motors import MotorSpec
+    from exomuscle.exo.device.part import device_part
+    from exomuscle.exo.validation.solve import solution_series, spurious_torque_rms_nm
     from exomuscle.ocp.engine import OCP
     from exomuscle.ocp.study_models import OCPSettings, StudyModel
 
@@ -147,7 +147,7 @@ def _solve_folder(path, biceps, triceps, rrms, extra=None):
 def test_the_validation_table_puts_the_study_beside_hand_computed_rows(tmp_path):
     """One (task, cost) from files: Table 5.2 from the series, C from the two solves' elbow moments, the study's
     ES/Cr values beside (7.0 %, 2.1 and 2.6 N·m, 22.9 %)."""
-    from exomuscle.exo.validation_table import validation_table
+    from exomuscle.exo.validation.table import validation_table
 
     device = {"elbow_motor_torque_rms_nm": 1.5, "spurious_torque_rms_nm": 0.0,
               "brace_force_rms_n": {"forearm_brace": 12.0, "upper_arm_brace": 20.0},

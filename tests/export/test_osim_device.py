@@ -9,9 +9,9 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
-from exomuscle.exo.architecture import study_device
-from exomuscle.exo.loop import Loop
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.architecture import study_device
+from exomuscle.exo.device.loop import Loop
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.export.osim_device import device_name, euler_xyz, model_with_device, write_osim_with_device
 from exomuscle.recordings.synthetic import joint_trajectory
 

@@ -45,7 +45,7 @@ def test_the_opensim_model_holds_the_customised_device(run):
     mass, and the cuts as constraints (OpenSim's own assembly of it is tests/export/test_osim_device.py)."""
     import xml.etree.ElementTree as ET
 
-    from exomuscle.exo.definition import Device
+    from exomuscle.exo.device.definition import Device
 
     out = run / "results" / "exo" / "tinyexo"
     device = Device.from_json(out / "device.json")

@@ -605,10 +605,10 @@ EXO_MIS_DIR = f"{EXO_DIR}/misalignment"
 
 
 def exo_misalignment_cases():
-    """[(point, task, cost, braces)] of the sweep (exomuscle.exo.misalignment.sweep_points, for each brace model of
+    """[(point, task, cost, braces)] of the sweep (exomuscle.exo.misalignment.sweep.sweep_points, for each brace model of
     exo.misalignment.braces), tasks and costs checked: the tasks among exo.tasks (one customised device), the costs
     with their no-device reference in forces.variants."""
-    from exomuscle.exo.misalignment import sweep_points
+    from exomuscle.exo.misalignment.sweep import sweep_points
 
     tasks = EXO_MIS["tasks"] or EXO["tasks"]
     stray = [t for t in tasks if t not in EXO["tasks"]]
@@ -623,7 +623,7 @@ def exo_misalignment_solve(point, task, cost, braces="rigid", crossed=None):
     """A sweep point's solve folder: with rigid braces the aligned point is the validation's own solve; the compliant
     braces' solves, the aligned one too, are under misalignment/bushing/, or with exo.misalignment.cross_starts
     (`crossed` None: the config's) the best of their cross-starts under misalignment/bushing_crossed/."""
-    from exomuscle.exo.misalignment import ZERO
+    from exomuscle.exo.misalignment.sweep import ZERO
 
     if braces == "bushing":
         crossed = EXO_MIS["cross_starts"] if crossed is None else crossed
@@ -635,7 +635,7 @@ def exo_misalignment_solve(point, task, cost, braces="rigid", crossed=None):
 
 def exo_misalignment_device(axis, offset):
     """The device of a sweep point: the customised one when aligned, else the offset's."""
-    from exomuscle.exo.misalignment import ZERO
+    from exomuscle.exo.misalignment.sweep import ZERO
 
     return f"{EXO_DIR}/device.json" if axis == ZERO else f"{EXO_MIS_DIR}/{axis}/{offset}/device.json"
 
@@ -649,7 +649,7 @@ def exo_misalignment_solve_inputs(wildcards):
 def exo_cross_starts(wildcards):
     """label -> first-round compliant solve of every sweep point sharing a group with the point of `wildcards` (the
     aligned point shares every group), itself included: the starts of its cross-starts."""
-    from exomuscle.exo.misalignment import ZERO, point_named, sweep_points
+    from exomuscle.exo.misalignment.sweep import ZERO, point_named, sweep_points
 
     point = point_named(wildcards.axis, wildcards.offset)
     return {f"{p.axis}/{p.name}": exo_misalignment_solve(p, wildcards.task, wildcards.cost, "bushing", crossed=False)

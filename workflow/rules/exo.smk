@@ -1,5 +1,5 @@
 # The exoskeleton (chapter 5.1): the study's device customised to the subject over the tasks' identified
-# kinematics (Eq. 5.1-5.3, exomuscle.exo.customisation), checked on every frame, its brace wrenches along each
+# kinematics (Eq. 5.1-5.3, exomuscle.exo.customisation.problem), checked on every frame, its brace wrenches along each
 # task and a figure of it on the arm; then the dynamic sizing (Eq. 5.4-5.6, Table 5.1), one job per trial, and
 # its table. EXO, EXO_DIR, SIZING, exo_outputs(), exo_task_inputs() and the sizing_* functions are in common.smk.
 

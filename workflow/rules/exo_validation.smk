@@ -1,10 +1,10 @@
 # The exoskeleton's validation with muscles (chapter 5.2-5.3): the user's torques from inverse dynamics without and
 # with the customised device (Table 5.2, no muscles), one arm-and-muscles solve with the device per (task, cost) at
 # the functional-task stage's weights, Tables 5.2-5.3 beside the study's, one figure per task (Figures 5.5-5.7).
-# Then the misalignment sweep (exomuscle.exo.misalignment): the same device with the elbow's or the shoulder
+# Then the misalignment sweep (exomuscle.exo.misalignment.sweep): the same device with the elbow's or the shoulder
 # module's axes moved off the user's, one solve per (offset, task, cost), the aligned point being the validation's
 # own solve; with exo.misalignment.braces naming bushing, each point is solved again with compliant braces
-# (exomuscle.exo.compliant), the aligned one included. EXO_VAL, EXO_MIS and the input functions are in common.smk.
+# (exomuscle.exo.device.compliant), the aligned one included. EXO_VAL, EXO_MIS and the input functions are in common.smk.
 
 
 rule exo_validation_id:

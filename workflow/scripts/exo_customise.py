@@ -6,7 +6,8 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.stage import customise, task_inputs  # noqa: E402
+from exomuscle.exo.customisation.stage import customise  # noqa: E402
+from exomuscle.exo.inputs import task_inputs  # noqa: E402
 
 p = snakemake.params
 customise(task_inputs(snakemake.input, p.exo["tasks"]), p.exo, p.lab_up_axis, p.gravity, dict(snakemake.output))

@@ -6,8 +6,8 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.misalignment import point_named, write_misaligned_device  # noqa: E402
-from exomuscle.exo.stage import load_tasks, task_inputs  # noqa: E402
+from exomuscle.exo.inputs import load_tasks, task_inputs  # noqa: E402
+from exomuscle.exo.misalignment.sweep import point_named, write_misaligned_device  # noqa: E402
 
 i, p, w = snakemake.input, snakemake.params, snakemake.wildcards
 model, data = load_tasks(task_inputs(i, p.tasks), p.lab_up_axis, p.gravity)

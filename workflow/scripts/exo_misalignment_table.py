@@ -5,7 +5,7 @@ from exomuscle.core.logs import setup
 setup(snakemake.log[0], job=snakemake)
 import pandas as pd  # noqa: E402
 
-from exomuscle.exo.misalignment import against_thesis, misalignment_table, point_named  # noqa: E402
+from exomuscle.exo.misalignment.sweep import against_thesis, misalignment_table, point_named  # noqa: E402
 
 i, p, o = snakemake.input, snakemake.params, snakemake.output
 cases = [{"point": point_named(axis, offset), "task": t, "cost": c, "braces": b, "solve": s, "reference": r}

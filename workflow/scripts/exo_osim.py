@@ -2,7 +2,7 @@
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.definition import Device  # noqa: E402
+from exomuscle.exo.device.definition import Device  # noqa: E402
 from exomuscle.export.osim_device import write_osim_with_device  # noqa: E402
 from exomuscle.model.definition import Model  # noqa: E402
 

@@ -2,7 +2,7 @@
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.sizing_stage import sizing_table  # noqa: E402
+from exomuscle.exo.sizing.stage import sizing_table  # noqa: E402
 
 p = snakemake.params
 sizing_table(list(snakemake.input.records), p.reference, p.user_joints, snakemake.output.sizing,

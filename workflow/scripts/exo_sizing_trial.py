@@ -6,8 +6,8 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.sizing_stage import run_trial  # noqa: E402
-from exomuscle.exo.stage import task_inputs  # noqa: E402
+from exomuscle.exo.inputs import task_inputs  # noqa: E402
+from exomuscle.exo.sizing.stage import run_trial  # noqa: E402
 
 p = snakemake.params
 run_trial(snakemake.wildcards.trial, task_inputs(snakemake.input, p.tasks), snakemake.input.device,

@@ -6,7 +6,7 @@ os.environ["OMP_NUM_THREADS"] = os.environ["OPENBLAS_NUM_THREADS"] = str(snakema
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.validation import inverse_dynamics_table  # noqa: E402
+from exomuscle.exo.validation.solve import inverse_dynamics_table  # noqa: E402
 
 i, p = snakemake.input, snakemake.params
 inputs = {k: i[k] for k in ("kinematics", "torques", "thorax", "model")}

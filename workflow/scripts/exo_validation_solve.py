@@ -11,9 +11,9 @@ from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
 from exomuscle.core.vocabulary import variant_of  # noqa: E402
-from exomuscle.exo.compliant import Bushing  # noqa: E402
-from exomuscle.exo.definition import Device  # noqa: E402
-from exomuscle.exo.validation import SOLUTION, solve_validation, with_motors  # noqa: E402
+from exomuscle.exo.device.compliant import Bushing  # noqa: E402
+from exomuscle.exo.device.definition import Device  # noqa: E402
+from exomuscle.exo.validation.solve import SOLUTION, solve_validation, with_motors  # noqa: E402
 from exomuscle.tasks import weights as task_weights  # noqa: E402
 
 i, p, w = snakemake.input, snakemake.params, snakemake.wildcards

@@ -2,7 +2,7 @@
 from exomuscle.core.logs import setup
 
 setup(snakemake.log[0], job=snakemake)
-from exomuscle.exo.validation_table import validation_table  # noqa: E402
+from exomuscle.exo.validation.table import validation_table  # noqa: E402
 
 i, p = snakemake.input, snakemake.params
 id_tables = dict(zip(p.tasks, i.id_tables))

@@ -2,7 +2,7 @@
 
 The subject's model is exomuscle.export.osim's; the device adds (all names prefixed `exo_`, so none clashes with
 the subject's):
-- a body per device link, with the link's mass, centre of mass and inertia about it (exo.masses), in the link's
+- a body per device link, with the link's mass, centre of mass and inertia about it (exo.device.masses), in the link's
   frame (parallel to the thorax frame at q_E = 0); the back brace welded to the thorax (our device root is fixed
   to it, its frame the thorax frame);
 - a CustomJoint per device joint: its coordinate (range, unclamped) drives rotation1 (revolute, about `axis`
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from exomuscle.exo.definition import BODY_CUT, PRISMATIC, ROOT, Device
+from exomuscle.exo.device.definition import BODY_CUT, PRISMATIC, ROOT, Device
 from exomuscle.export.osim import (DEFAULT_MUSCLE_CLASS, GRAVITY, body_path, completed_axes, model_element,
                                    write_document)
 from exomuscle.export.xmltext import number, sub, vec

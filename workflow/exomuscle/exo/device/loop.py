@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.symbolic import SymbolicDevice
 
 NEWTON_TOLERANCE = 1e-13  # on |h|∞ (m, and sine of an angle): far below the 1e-9 the tests ask for
 CONTINUATION_STEPS = 20

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from exomuscle.exo.motors import MotorSpec
+from exomuscle.exo.device.motors import MotorSpec
 
 SUFFIXES = {"_stiffness": "stiffness", "_rest_angle": "rest_angle", "_force": "force"}
 

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.definition import (
+from exomuscle.exo.device.definition import (
     BALL_CUT,
     BODY_CUT,
     PRISMATIC,
@@ -52,7 +52,7 @@ from exomuscle.exo.definition import (
     mat3,
     vec3,
 )
-from exomuscle.exo.dimensions import Alignment, AxisOffset, Dimension, dimension_values, initial_dimensions
+from exomuscle.exo.device.dimensions import Alignment, AxisOffset, Dimension, dimension_values, initial_dimensions
 from exomuscle.model.definition import Model
 from exomuscle.model.numeric import body_poses
 
@@ -154,7 +154,7 @@ def study_device(model: Model, dims: dict[str, Dimension] | None = None, alignme
     alignment = alignment or Alignment()
     b, cuts, motors, springs, gas = _assemble(model, dimension_values(dims), alignment, flexion_drive, False)
     if inertia is None:
-        from exomuscle.exo.masses import link_inertias, load_breakdown
+        from exomuscle.exo.device.masses import link_inertias, load_breakdown
         table = load_breakdown() if breakdown is None else breakdown
         inertia = link_inertias(table, b.anchors, b.origins, b.joints, flexion_drive)
     info = {"architecture": "study (Figure 5.1)", "flexion_drive": flexion_drive,

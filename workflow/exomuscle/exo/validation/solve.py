@@ -2,7 +2,7 @@
 
 - Table 5.2 needs no muscles: the user's torques from inverse dynamics without the device (the arm alone) and with
   it (the arm plus Bᵀ ID_e, the device's weight and inertia carried by the user, motors and springs off).
-- Table 5.3: the arm-and-muscles OCP of a functional task with the device as one more part (exo.part): the motor
+- Table 5.3: the arm-and-muscles OCP of a functional task with the device as one more part (exo.device.part): the motor
   torques are controls within the motors' limits, the calibrated weights, and p_A ∫|Q_A|² (a small weight: the
   study's cost has no motor term; see config/README.md, exo.validation.motor_weight). The user torque ratio
   C = RMS(Q_M,exo) / RMS(Q_M,ref) · 100 (Eq. 5.7) compares the muscles' elbow torque with the device to the
@@ -22,13 +22,13 @@ import numpy as np
 import pandas as pd
 
 from exomuscle.core.io import write_table_csv
-from exomuscle.exo.architecture import STUDY_MOTORS
-from exomuscle.exo.compliant import BUSHING, RIGID, Bushing, CompliantBraces, rotation_deg
-from exomuscle.exo.definition import Device
-from exomuscle.exo.loop import Loop, brace_wrenches
-from exomuscle.exo.motors import load_catalogue
-from exomuscle.exo.part import device_part
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.architecture import STUDY_MOTORS
+from exomuscle.exo.device.compliant import BUSHING, RIGID, Bushing, CompliantBraces, rotation_deg
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.loop import Loop, brace_wrenches
+from exomuscle.exo.device.motors import load_catalogue
+from exomuscle.exo.device.part import device_part
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.model.definition import Model
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.moments import moments_about
@@ -124,8 +124,8 @@ def inverse_dynamics_table(inputs: dict, device_json: str, lab_up_axis: str, gra
 def build(inputs: dict, device: Device, cost: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
           gravity_m_s2: float, codegen: bool = True, bushing: Bushing | None = None
           ) -> tuple[OCP, StudyModel, SymbolicDevice, CompliantBraces | None]:
-    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.part, or with
-    `bushing` the compliant braces' part of exo.compliant, returned last); `codegen` False evaluates the point
+    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.device.part, or with
+    `bushing` the compliant braces' part of exo.device.compliant, returned last); `codegen` False evaluates the point
     functions in CasADi's virtual machine instead of compiling them (exo.validation)."""
     model, data = load_task(inputs, lab_up_axis, gravity_m_s2)
     settings = dataclasses.replace(solver_settings(f"amm-{cost}", solver_cfg, muscles_cfg), codegen=codegen)
@@ -174,8 +174,8 @@ def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBra
     """At the collocation points of a solve: (time, each motor's torque, the elbow motor's generalised force on
     every user coordinate Bᵀ S_elbow τ_elbow (`<coord>_elbow_motor_nm`) and the forearm motors' spurious torques
     (`<coord>_spurious_nm`, spurious_torques); the brace wrenches applied to the user, in the segment's frame, long
-    form as exo.stage.braces writes them: −(λ_I − λ_A) of each body cut, or with compliant braces the bushings'
-    K δ + D δ̇, with their deflection). With bushings, Bᵀ S τ is the motors' quasi-static transmission: what a
+    form as exo.customisation.stage.braces writes them: −(λ_I − λ_A) of each body cut, or with compliant braces the
+    bushings' K δ + D δ̇, with their deflection). With bushings, Bᵀ S τ is the motors' quasi-static transmission: what a
     massless device in equilibrium on its braces would put on the user (h_vᵀ w = S τ)."""
     device = sdev.device
     traj = sol.trajectory
@@ -222,8 +222,8 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
-    (exo.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem through
-    exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve), and its
+    (exo.device.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem
+    through exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve), and its
     primal-dual solution kept in solution.npz. `starts` (label -> another compliant solve's solution.npz): the
     cross-starts instead (CompliantBraces.best_of), the best of one solve from each."""
     ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,

@@ -3,7 +3,7 @@
 The engine evaluates its point functions in SX, where a CasADi rootfinder cannot be called, so the loop enters as
 variables with equality constraints at each collocation point (the sparse option of DESIGN.md; no nested Newton):
 - algebraic blocks q_E, qd_E, qdd_E (the device's coordinates, velocities, accelerations) and two multiplier
-  blocks λ_I, λ_A (n_h each), initial guesses from Newton along the task data (exo.loop);
+  blocks λ_I, λ_A (n_h each), initial guesses from Newton along the task data (exo.device.loop);
 - constraints h(q, q_E) = 0, h_u q̇ + h_v q̇_E = 0, h_u q̈ + h_v q̈_E + γ = 0 (so q̇_E = B q̇, q̈_E = B q̈ + Ḃ q̇),
   h_vᵀ λ_I = ID_e(q_E, q̇_E, q̈_E, g) and h_vᵀ λ_A = S Q_A + Q_springs(q_E);
 - dynamics: required −h_uᵀ λ_I (= Bᵀ ID_e: the device's inertia and weight carried by the user), applied
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.loop import Loop
-from exomuscle.exo.motors import MotorSpec, load_catalogue
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.loop import Loop
+from exomuscle.exo.device.motors import MotorSpec, load_catalogue
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.ocp.parts import (
     APPLIED,
     REQUIRED,
@@ -112,7 +112,7 @@ def split_springs(device, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 class Motors:
-    """The device's motors as OCP pieces, shared by the rigid (device_part) and the compliant (exo.compliant) parts:
+    """The device's motors as OCP pieces, shared by the rigid (device_part) and the compliant (CompliantBraces) parts:
     the control block Q_A within ± each stall torque, its torque-speed line |τ| + τ_s |ω| / ω_0 ≤ τ_s as four linear
     path constraints per motor, the p_A term, S Q_A on the device's coordinates and the responses (RMS torque
     against nominal). A device without motors gives no block, constraint or term."""

@@ -9,9 +9,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from exomuscle.exo.definition import Device  # noqa: E402
-from exomuscle.exo.loop import Loop  # noqa: E402
-from exomuscle.exo.symbolic import SymbolicDevice  # noqa: E402
+from exomuscle.exo.device.definition import Device  # noqa: E402
+from exomuscle.exo.device.loop import Loop  # noqa: E402
+from exomuscle.exo.device.symbolic import SymbolicDevice  # noqa: E402
 from exomuscle.model.definition import Model  # noqa: E402
 from exomuscle.model.numeric import body_poses  # noqa: E402
 from exomuscle.model.symbolic import SymbolicModel  # noqa: E402

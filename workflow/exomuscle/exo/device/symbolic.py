@@ -16,7 +16,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.definition import BODY_CUT, PRISMATIC, ROOT, Device
+from exomuscle.exo.device.definition import BODY_CUT, PRISMATIC, ROOT, Device
 from exomuscle.model.symbolic import SymbolicModel, rotation
 
 

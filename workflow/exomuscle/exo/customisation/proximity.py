@@ -26,9 +26,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.architecture import Landmarks
-from exomuscle.exo.dimensions import anthropometry
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.architecture import Landmarks
+from exomuscle.exo.device.dimensions import anthropometry
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.model.definition import Model
 from exomuscle.model.symbolic import SymbolicModel
 

@@ -3,10 +3,10 @@ its motorised axes (the elbow's, or the shoulder module's) moved off the anatomi
 offsets each solved like the validation (exo.validation), and what the muscles do as the offset grows.
 
 - A sweep point is (axis group, translation in mm, rotation in degrees), applied to every role of the group
-  (exo.dimensions.ALIGNED_ROLES) along the group's configured translation direction and rotation axis, on top of
+  (exo.device.dimensions.ALIGNED_ROLES) along the group's configured translation direction and rotation axis, on top of
   exo.alignment. Zero offset is the validation's own device: its solves are the sweep's first point.
 - "lines" sweeps the translation at zero rotation and the rotation at zero translation; "grid" every pair.
-- Each point can be solved with rigid braces and with compliant ones (exo.compliant; `braces` in the table).
+- Each point can be solved with rigid braces and with compliant ones (exo.device.compliant; `braces` in the table).
 - misalignment.csv: one row per (brace model, axis group, offset, task, cost) with C (Eq. 5.7), Σ rRMS_FM, the antagonist
   share, the forearm motors' spurious torques and the braces' RMS force (brace_force_rms_n: the root sum of
   squares of each brace's RMS force, which are beside it); misalignment_vs_thesis.csv: along each
@@ -23,10 +23,10 @@ import numpy as np
 import pandas as pd
 
 from exomuscle.core.io import write_table_csv
-from exomuscle.exo.architecture import study_device
-from exomuscle.exo.compliant import BUSHING, RIGID
-from exomuscle.exo.definition import Device
-from exomuscle.exo.dimensions import ALIGNED_ROLES, Alignment, AxisOffset, initial_dimensions
+from exomuscle.exo.device.architecture import study_device
+from exomuscle.exo.device.compliant import BUSHING, RIGID
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.dimensions import ALIGNED_ROLES, Alignment, AxisOffset, initial_dimensions
 from exomuscle.model.definition import Model
 
 ZERO = "aligned"
@@ -142,9 +142,9 @@ def write_misaligned_device(device_json: str, tasks: dict, point: SweepPoint, ax
     """The misaligned device (device.json) and its check along every task (tasks: name -> (model, TaskData)):
     Newton's closure, h_v's rank and condition, the device joints out of range (assembly.csv). An offset the
     passive joints cannot take up is recorded, not refused: its solves say what the OCP makes of it."""
-    from exomuscle.exo.assembly import check_assembly
-    from exomuscle.exo.loop import Loop
-    from exomuscle.exo.symbolic import SymbolicDevice
+    from exomuscle.exo.device.assembly import check_assembly
+    from exomuscle.exo.device.loop import Loop
+    from exomuscle.exo.device.symbolic import SymbolicDevice
     from exomuscle.model.symbolic import SymbolicModel
 
     model = next(iter(tasks.values()))[0]
@@ -167,9 +167,9 @@ def write_misaligned_device(device_json: str, tasks: dict, point: SweepPoint, ax
 
 def misalignment_row(point: SweepPoint, task: str, cost: str, solve: str, reference: str, braces: str = RIGID) -> dict:
     """One (offset, task, cost, brace model): the validation's figures of its solve with the device against the
-    functional-task solve without it (validation_table.device_effect), under the names of the issue's table; with
+    functional-task solve without it (exo.validation.table.device_effect), under the names of the issue's table; with
     compliant braces, also their RMS deflection (mm, degrees) per brace."""
-    from exomuscle.exo.validation_table import device_effect
+    from exomuscle.exo.validation.table import device_effect
 
     effect = device_effect(solve, reference)
     forces = [effect[k] for k in effect if k.endswith("_force_rms_n")]  # one per brace

@@ -1,5 +1,5 @@
-"""The exoskeleton stage's entry points (workflow/rules/exo.smk): the geometric customisation over the tasks'
-identified kinematics and its checks on every frame, the brace wrenches along each task, the figure.
+"""The customisation stage's entry points (workflow/rules/exo_customisation.smk): the geometric customisation over
+the tasks' identified kinematics and its checks on every frame, the brace wrenches along each task, the figure.
 
 Artifacts (results/exo/<study>/): dimensions.csv, loop_closure.csv, distances.csv, assembly.csv, device.json,
 customisation.json (the NLP's record), braces.csv, device_on_arm.png.
@@ -8,23 +8,21 @@ from __future__ import annotations
 
 import json
 import logging
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from exomuscle.core.io import write_table_csv, write_text_atomic
-from exomuscle.exo.architecture import study_device
-from exomuscle.exo.assembly import check_assembly
-from exomuscle.exo.customisation import Customisation, CustomisationSettings, cut_errors
-from exomuscle.exo.definition import Device
-from exomuscle.exo.dimensions import Alignment, Dimension, dimension_values, initial_dimensions
-from exomuscle.exo.loop import Loop, brace_wrenches
-from exomuscle.exo.proximity import DISTANCES
-from exomuscle.exo.symbolic import SymbolicDevice
-from exomuscle.model.definition import Model
+from exomuscle.exo.customisation.problem import Customisation, CustomisationSettings, cut_errors
+from exomuscle.exo.customisation.proximity import DISTANCES
+from exomuscle.exo.device.architecture import study_device
+from exomuscle.exo.device.assembly import check_assembly
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.dimensions import Alignment, Dimension, dimension_values, initial_dimensions
+from exomuscle.exo.device.loop import Loop, brace_wrenches
+from exomuscle.exo.device.symbolic import SymbolicDevice
+from exomuscle.exo.inputs import load_tasks
 from exomuscle.model.symbolic import SymbolicModel
-from exomuscle.ocp.task_data import TaskData
 
 log = logging.getLogger(__name__)
 BRACES = ("upper_arm_brace", "forearm_brace", "four_bar")
@@ -33,17 +31,6 @@ BRACES = ("upper_arm_brace", "forearm_brace", "four_bar")
 def subsample(n: int, count: int) -> np.ndarray:
     """`count` frame indices spread evenly over 0..n−1, both ends included (all frames if count ≥ n)."""
     return np.unique(np.linspace(0, n - 1, min(count, n)).round().astype(int))
-
-
-def load_tasks(inputs: dict[str, dict], lab_up_axis: str, gravity_m_s2: float) -> tuple[Model, dict[str, TaskData]]:
-    """Each task's identified motion, on one subject model (the customisation fits one subject)."""
-    models = {task: i["model"] for task, i in inputs.items()}
-    if len(set(map(str, models.values()))) != 1:
-        raise ValueError(f"exo.tasks must share one subject to customise one device; their models: {models}")
-    model = Model.from_json(next(iter(models.values())))
-    data = {task: TaskData.from_files(i["kinematics"], i["torques"], i["thorax"], model.coordinate_names, lab_up_axis,
-                                      gravity_m_s2) for task, i in inputs.items()}
-    return model, data
 
 
 def customised_dimensions(dims: dict[str, Dimension], values) -> dict[str, Dimension]:
@@ -173,15 +160,9 @@ def braces(device_json: str, inputs: dict[str, dict], lab_up_axis: str, gravity_
     return df
 
 
-def task_inputs(named, tasks) -> dict[str, dict]:
-    """The rules' <task>_<kind> inputs back as task -> {kinematics, torques, thorax, model}."""
-    kinds = ("kinematics", "torques", "thorax", "model")
-    return {t: {k: str(named[f"{t}_{k}"]) for k in kinds} for t in tasks}
-
-
 def figure(device_json: str, inputs: dict[str, dict], lab_up_axis: str, gravity_m_s2: float, frames_per_task: int,
            path: str) -> None:
-    from exomuscle.exo.figure import device_on_arm
+    from exomuscle.exo.customisation.figure import device_on_arm
 
     model, tasks = load_tasks(inputs, lab_up_axis, gravity_m_s2)
     device_on_arm(model, Device.from_json(device_json), {t: d.q for t, d in tasks.items()}, frames_per_task, path)

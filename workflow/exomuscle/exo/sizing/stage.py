@@ -1,4 +1,5 @@
-"""The dynamic sizing's entry points (workflow/rules/exo.smk): one trial per job, then the table that decides them.
+"""The dynamic sizing's entry points (workflow/rules/exo_sizing.smk): one trial per job, then the table that decides
+them.
 
 Artifacts (results/exo/<study>/): sizing/<trial>.json (the trial's record: motors, springs, device mass, and per
 task the solver's status and the figures of exo.sizing.task_figures), sizing.csv (one row per trial) and
@@ -20,17 +21,17 @@ import numpy as np
 import pandas as pd
 
 from exomuscle.core.io import write_table_csv, write_text_atomic
-from exomuscle.exo.definition import Device
-from exomuscle.exo.motors import catalogue_model, load_catalogue
-from exomuscle.exo.sizing import LIMIT_TOLERANCE, SizingSettings, solve_trial
-from exomuscle.exo.sizing_design import trials_from_config
-from exomuscle.exo.sizing_selection import (
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.motors import catalogue_model, load_catalogue
+from exomuscle.exo.inputs import load_tasks
+from exomuscle.exo.sizing.design import trials_from_config
+from exomuscle.exo.sizing.selection import (
     SelectionSteps,
     motor_demand,
     select_motors,
     select_springs,
 )
-from exomuscle.exo.stage import load_tasks
+from exomuscle.exo.sizing.solve import LIMIT_TOLERANCE, SizingSettings, solve_trial
 
 log = logging.getLogger(__name__)
 
@@ -145,7 +146,7 @@ def _springs(record: dict) -> dict:
         return record["selected_springs"]
     if not record["springs_free"]:
         return {}
-    from exomuscle.exo.sizing_selection import springs_by_name
+    from exomuscle.exo.sizing.selection import springs_by_name
 
     if record.get("springs_shared"):  # one set for every task
         return springs_by_name(next(iter(record["tasks"].values()))["springs"])

@@ -1,7 +1,7 @@
 """Compliant braces: each brace a six-degree-of-freedom linear bushing (the stiffness of OpenSim's `BushingForce`) in
 place of the rigid body cut, to show how much of the validation's result the rigid braces create.
 
-With rigid braces the device's coordinates follow from the user's (exo.loop). With bushings they are free, held on
+With rigid braces the device's coordinates follow from the user's (loop.Loop). With bushings they are free, held on
 the user by the braces' stiffness:
 - brace deflection δ(q_u, q_E) (`brace_deflection`): the brace point's displacement from the segment's (m), as in the
   body cut's residual, and the relative rotation E as 2 tan(θ/2) times its axis (the doubled Gibbs vector,
@@ -41,11 +41,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.loop import Loop
-from exomuscle.exo.motors import MotorSpec
-from exomuscle.exo.part import Motors, _Guess
-from exomuscle.exo.definition import Cut
-from exomuscle.exo.symbolic import SymbolicDevice, vee_skew
+from exomuscle.exo.device.definition import Cut
+from exomuscle.exo.device.loop import Loop
+from exomuscle.exo.device.motors import MotorSpec
+from exomuscle.exo.device.part import Motors, _Guess
+from exomuscle.exo.device.symbolic import SymbolicDevice, vee_skew
 from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Constant, Dynamics, Part, PathConstraint
 from exomuscle.ocp.results import objective
 
@@ -192,7 +192,7 @@ class CompliantBraces:
     def part(self, name: str = "exoskeleton", springs=None, catalogue: Mapping[str, MotorSpec] | None = None,
              motor_weight: str = "p_A", velocity_bound: float = 20.0) -> Part:
         """The device as an OCP part on the user's coordinates: algebraic z, ż, z̈ (the independent device
-        coordinates, their velocities and accelerations), the motors (exo.part.Motors), the quasi-static deflection's
+        coordinates, their velocities and accelerations), the motors (part.Motors), the quasi-static deflection's
         velocity and acceleration constraints, the device's equations of motion and the bushings' generalised forces
         on the user; initial guess the rigid braces' Newton solution along the task."""
         sdev, device, T = self.sdev, self.sdev.device, ca.DM(self.T)

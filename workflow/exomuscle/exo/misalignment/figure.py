@@ -2,8 +2,8 @@
 rotation), one row per measure (C with the study's value dashed, Σ rRMS_FM with its no-device value dotted, the
 antagonist share (left out where the forces have vanished), the forearm motors' spurious torque, the braces' RMS
 force), every axis from zero; one colour per cost, one marker per task, solid lines for rigid braces and dash-dotted
-ones with open markers for compliant braces (exo.compliant); a failed solve is ringed in red, so it is seen and not
-read as a result."""
+ones with open markers for compliant braces (exo.device.compliant); a failed solve is ringed in red, so it is seen
+and not read as a result."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -15,8 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from exomuscle.exo.compliant import RIGID  # noqa: E402
-from exomuscle.exo.misalignment import ZERO  # noqa: E402
+from exomuscle.exo.device.compliant import RIGID  # noqa: E402
+from exomuscle.exo.misalignment.sweep import ZERO  # noqa: E402
 from exomuscle.ocp.figures import COST_COLOURS  # noqa: E402
 
 MEASURES = (("c_pct", "C (%)", "thesis"), ("sum_rrms_fm_pct", "Σ rRMS_FM (%)", "sum_rrms_fm_without_pct"),

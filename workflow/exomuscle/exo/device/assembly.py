@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from exomuscle.exo.loop import Loop, LoopDidNotClose
+from exomuscle.exo.device.loop import Loop, LoopDidNotClose
 
 
 @dataclass

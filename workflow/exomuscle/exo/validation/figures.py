@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from exomuscle.exo.validation import ELBOW, ELBOW_MOTOR  # noqa: E402
+from exomuscle.exo.validation.solve import ELBOW, ELBOW_MOTOR  # noqa: E402
 from exomuscle.muscles.definition import MUSCLES, load_parameters  # noqa: E402
 from exomuscle.ocp.figures import COST_COLOURS  # noqa: E402
 

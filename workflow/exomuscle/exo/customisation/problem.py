@@ -26,11 +26,11 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from exomuscle.exo.architecture import FOUR_BAR, parametric_device
-from exomuscle.exo.definition import Device
-from exomuscle.exo.dimensions import DIMENSIONS, Alignment
-from exomuscle.exo.proximity import DISTANCES, BodyVolumes, Proximity
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.customisation.proximity import DISTANCES, BodyVolumes, Proximity
+from exomuscle.exo.device.architecture import FOUR_BAR, parametric_device
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.dimensions import DIMENSIONS, Alignment
+from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.model.definition import Model
 from exomuscle.model.symbolic import SymbolicModel
 

@@ -1,7 +1,7 @@
 """The dynamic sizing (Eq. 5.4-5.6): one trial of Table 5.1 solved on each task, and the figures that decide it.
 
 The OCP is the arm-only model (states q, q̇; implicit dynamics; residual joint torques Q_H) with the device part
-(exo.part): its motor torques Q_A are controls within the catalogue's stall torques and torque-speed lines, and,
+(exo.device.part): its motor torques Q_A are controls within the catalogue's stall torques and torque-speed lines, and,
 when the trial frees them, the springs' k, q0 and F_TGS are one parameter block (time-invariant decision
 variables). The objective is p_T T + p_Q Q (Eq. 5.6) plus the device part's small p_A ∫|Q_A|², which only makes
 the over-actuated motor torques unique.
@@ -9,7 +9,7 @@ the over-actuated motor torques unique.
 A trial that frees the springs solves its tasks together (`shared_springs`, the default): one NLP over every
 task's OCP sharing the springs block (ocp.shared), so one spring set serves ES, ZC and AR as in the study. With
 `shared_springs: false` each task is solved on its own and has its own optimum; the spring selection
-(sizing_selection.select_springs) then picks one set for all tasks, conservatively. Trials with fixed springs
+(selection.select_springs) then picks one set for all tasks, conservatively. Trials with fixed springs
 solve task by task (nothing couples them).
 
 RMS values are time RMS over the collocation points (the Radau quadrature), sqrt(∫ x² dt / T), per task and over
@@ -22,12 +22,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from exomuscle.exo.definition import Device
-from exomuscle.exo.motors import MotorSpec
-from exomuscle.exo.part import SpringBounds, device_part, spring_labels
-from exomuscle.exo.sizing_design import Trial
-from exomuscle.exo.sizing_device import trial_device
-from exomuscle.exo.symbolic import SymbolicDevice
+from exomuscle.exo.device.definition import Device
+from exomuscle.exo.device.motors import MotorSpec
+from exomuscle.exo.device.part import SpringBounds, device_part, spring_labels
+from exomuscle.exo.device.symbolic import SymbolicDevice
+from exomuscle.exo.sizing.design import Trial
+from exomuscle.exo.sizing.trial_device import trial_device
 from exomuscle.model.definition import Model
 from exomuscle.model.symbolic import SymbolicModel
 from exomuscle.ocp.engine import OCP, Solution

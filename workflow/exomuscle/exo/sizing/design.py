@@ -3,9 +3,9 @@
 A trial names the motors it mounts (motor slot -> catalogue model; a slot left out has no motor) and the springs it
 mounts (their stiffness, rest angle and force free in the OCP), or derives them from an earlier trial, its `basis`:
 - `select: springs` (the study's S1): the basis trial's optimal springs, one set for every task, chosen by
-  sizing_selection.select_springs, fixed;
+  selection.select_springs, fixed;
 - `select: motors` (S2): the basis trial's springs as it used them, and each motor slot's smallest catalogue model
-  that carries the basis trial's demand (sizing_selection.select_motors).
+  that carries the basis trial's demand (selection.select_motors).
 """
 from __future__ import annotations
 

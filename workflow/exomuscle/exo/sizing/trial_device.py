@@ -13,11 +13,11 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
-from exomuscle.exo.architecture import study_device
-from exomuscle.exo.definition import Device, Motor
-from exomuscle.exo.dimensions import Alignment, AxisOffset, initial_dimensions
-from exomuscle.exo.masses import load_breakdown
-from exomuscle.exo.motors import MotorSpec
+from exomuscle.exo.device.architecture import study_device
+from exomuscle.exo.device.definition import Device, Motor
+from exomuscle.exo.device.dimensions import Alignment, AxisOffset, initial_dimensions
+from exomuscle.exo.device.masses import load_breakdown
+from exomuscle.exo.device.motors import MotorSpec
 from exomuscle.model.definition import Model
 
 # Which spring each spring row of the breakdown is, by its placement.

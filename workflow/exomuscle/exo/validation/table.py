@@ -10,7 +10,7 @@ import pandas as pd
 
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.resources import resource
-from exomuscle.exo.validation import ELBOW, rms, user_torque_ratio_pct
+from exomuscle.exo.validation.solve import ELBOW, rms, user_torque_ratio_pct
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.tasks.metrics import antagonist_share_pct
 
