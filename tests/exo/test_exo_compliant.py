@@ -186,6 +186,7 @@ def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimu
     warm_start, what the pipeline does) it ends lower (C 48 %), in fewer iterations."""
     from exomuscle.exo.device.part import device_part
     from exomuscle.ocp.engine import OCP
+    from exomuscle.ocp.strategies import best_of
     from exomuscle.ocp.study_models import OCPSettings, StudyModel
 
     _, sdev, _ = study
@@ -227,11 +228,12 @@ def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimu
     assert c_pct(sol) == pytest.approx(c_pct(warm), abs=0.1)
     # the cross-starts (exo.misalignment.cross_starts): solved from the guess's optimum and from the better one, the
     # better is kept, each start stays at its own optimum, and re-solving from a solution costs a few iterations
-    best, kept, tried = braces.best_of(ocp, weights, {"guess": cold.primal_dual, "rigid": warm.primal_dual})
+    starts = {"guess": cold.primal_dual, "rigid": warm.primal_dual}
+    best, kept, tried = best_of(ocp, weights, starts, braces.stiffness())
     print("cross-starts:", [(t["start"], t["iterations"], f"{t['objective']:.6g}") for t in tried])
     assert kept == "rigid" and [t["start"] for t in tried] == ["guess", "rigid"] and all(t["success"] for t in tried)
     assert tried[0]["objective"] == pytest.approx(objective(cold), rel=1e-6)
     assert tried[1]["objective"] == pytest.approx(objective(warm), rel=1e-6) == objective(best)
     assert max(t["iterations"] for t in tried) <= 5
-    with pytest.raises(ValueError, match="'short'.*not the same device layout"):
-        braces.best_of(ocp, weights, {"short": {"x": np.zeros(3)}})
+    with pytest.raises(ValueError, match="'short'.*not the same layout"):
+        best_of(ocp, weights, {"short": {"x": np.zeros(3)}})

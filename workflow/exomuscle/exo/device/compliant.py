@@ -47,7 +47,7 @@ from exomuscle.exo.device.motors import MotorSpec
 from exomuscle.exo.device.part import Motors, _Guess
 from exomuscle.exo.device.symbolic import SymbolicDevice, vee_skew
 from exomuscle.ocp.parts import APPLIED, AlgebraicBlock, Constant, Dynamics, Part, PathConstraint
-from exomuscle.ocp.results import objective
+from exomuscle.ocp.strategies import continuation, start_from
 
 RIGID, BUSHING = "rigid", "bushing"
 # the part's constant: K (6 per brace), an NLP parameter, so the continuation's steps rebuild nothing
@@ -253,56 +253,17 @@ class CompliantBraces:
         weights) the declared initial guess ended at C = 69 % after 148 iterations. Started from the rigid braces'
         solution, or by continuation from stiffer bushings, it ended at 48 % after 80, with a 0.2 % lower objective
         (tests/exo/test_exo_compliant.py)."""
-        guess = ocp.unpack(ocp.initial_guess())
-        source = rigid.trajectory
-        for kind in ("nodes", "points", "controls", "parameters"):
-            mine, theirs = getattr(guess, kind), getattr(source, kind)
-            for name in mine:
-                if name in theirs:
-                    mine[name][:] = theirs[name][self.independent] if name in ("q_E", "qd_E", "qdd_E") else theirs[name]
-        return {"x": ocp.pack(guess)}
+        return start_from(ocp, rigid, {name: self.independent for name in ("q_E", "qd_E", "qdd_E")})
 
     def solve(self, ocp, weights: Mapping[str, float], rigid=None, primal_dual: bool = True):
         """`ocp` (this part's problem) solved at the bushing's stiffness, stepping down through its continuation
-        factors first: the stiffest from `rigid` (a rigid braces' solution of the same problem; None or failed: the
-        declared guess), each next one from the last that converged (`primal_dual`: with its multipliers and
-        IPOPT's warm-start options, else its primal values only). The stiffness is the part's constant, so no step
-        rebuilds the NLP. Returns the last solution and one record per step (factor, status, iterations, wall_s)."""
+        factors first (ocp.strategies.continuation): the stiffest from `rigid` (a rigid braces' solution of the same
+        problem; None or failed: the declared guess). Returns the last solution and one record per step
+        (stiffness_factor, status, iterations, wall_s, success)."""
         start = self.warm_start(ocp, rigid) if rigid is not None and rigid.success else None
-        steps = []
-        for factor in (*self.bushing.continuation, 1.0):
-            sol = ocp.solve(weights, warm_start=start, constants=self.stiffness(factor))
-            steps.append({"stiffness_factor": factor, "status": sol.status, "iterations": sol.iterations,
-                          "wall_s": sol.wall_s, "success": sol.success})
-            if sol.success:
-                start = sol.primal_dual if primal_dual else {"x": sol.w}
-        return sol, steps
-
-    def best_of(self, ocp, weights: Mapping[str, float], starts: Mapping[str, Mapping[str, np.ndarray]]):
-        """`ocp` (this part's problem) solved at the bushing's stiffness from each of `starts` (label -> a primal-dual
-        solution of a problem with the same layout: another sweep point's device), keeping the converged solution
-        of lowest objective (none converged: the lowest of all, flagged by its status).
-
-        Why: with soft braces the objective is flat across force sharings (config/README.md, exo.bushing), so one
-        start lands in one of several optima; cross-starting each sweep point from its neighbours' solutions
-        keeps the best optimum found for that problem, and a point's C can then be read as its offset's effect.
-        Returns the kept solution, its label and one record per start (label, status, iterations, wall_s,
-        objective)."""
-        if not starts:
-            raise ValueError("cross-starts: no start solution given")
-        n = ocp.initial_guess().size
-        tried = []
-        for label, start in starts.items():
-            if np.asarray(start["x"]).size != n:
-                raise ValueError(f"cross-start {label!r}: its solution has {np.asarray(start['x']).size} variables, "
-                                 f"this problem {n} (not the same device layout)")
-            sol = ocp.solve(weights, warm_start=dict(start), constants=self.stiffness(1.0))
-            total = objective(sol)["total"]
-            tried.append((label, sol, {"start": label, "status": sol.status, "iterations": sol.iterations,
-                                       "wall_s": sol.wall_s, "success": sol.success, "objective": total}))
-        pool = [t for t in tried if t[1].success] or tried
-        label, sol, _ = min(pool, key=lambda t: t[2]["objective"])
-        return sol, label, [t[2] for t in tried]
+        factors = (*self.bushing.continuation, 1.0)
+        sol, records = continuation(ocp, weights, [self.stiffness(f) for f in factors], start, primal_dual)
+        return sol, [{"stiffness_factor": f, **r} for f, r in zip(factors, records)]
 
     # --- what a solution gives ----------------------------------------------------------------------------------
     def device_coordinates(self, sol) -> np.ndarray:

@@ -34,6 +34,7 @@ from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.moments import moments_about
 from exomuscle.ocp.engine import OCP
 from exomuscle.ocp.results import acting_controls, control_table, state_table, write_solve
+from exomuscle.ocp.strategies import best_of
 from exomuscle.ocp.study_models import ELBOW, StudyModel, solver_settings
 from exomuscle.ocp.task_data import TaskData
 from exomuscle.tasks.metrics import cocontraction
@@ -225,7 +226,7 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     (exo.device.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem
     through exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve), and its
     primal-dual solution kept in solution.npz. `starts` (label -> another compliant solve's solution.npz): the
-    cross-starts instead (CompliantBraces.best_of), the best of one solve from each."""
+    cross-starts instead (ocp.strategies.best_of), the best of one solve from each."""
     ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,
                                       codegen, bushing)
     weights = {**weights, "p_A": motor_weight}
@@ -233,8 +234,11 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     if starts:
         if compliant is None:
             raise ValueError("cross-starts are for compliant braces: give the bushing too")
-        sol, kept, tried = compliant.best_of(ocp, weights, {label: read_solution(path)
-                                                            for label, path in starts.items()})
+        # with soft braces the objective is flat across force sharings, so one start lands in one of several optima;
+        # the best of the neighbours' solutions is the best optimum found for this problem, so that a point's C can
+        # be read as its offset's effect
+        sol, kept, tried = best_of(ocp, weights, {label: read_solution(path) for label, path in starts.items()},
+                                   compliant.stiffness())
         started = {"from": "cross-starts", "kept": kept, "starts": tried}
         for record in tried:
             log.info("%s %s: from %s: %s, %d iterations, objective %.8g", task, cost, record["start"],
