@@ -1,5 +1,5 @@
-"""The functional-task stage (exomuscle.tasks): co-contraction on hand-computed cases, the muscles' moments against
-the geometry itself, where the weights come from, the tables beside the study's, and one real solve."""
+"""The functional-task stage (exomuscle.tasks): the muscles' moments against the geometry itself, where the weights
+come from, the tables beside the study's, and one real solve."""
 import json
 
 import numpy as np
@@ -10,44 +10,9 @@ from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.geometry import MuscleGeometry
 from exomuscle.muscles.moments import moments_about
 from exomuscle.ocp.results import acting_control
-from exomuscle.tasks import metrics, summary
+from exomuscle.tasks import summary
 from exomuscle.tasks import weights as task_weights
 from exomuscle.tasks.stage import solve_task
-
-
-def moment_table(time, values: dict[str, np.ndarray]) -> pd.DataFrame:
-    m = pd.DataFrame({mu: np.broadcast_to(values.get(mu, 0.0), np.shape(time)).astype(float) for mu in MUSCLES})
-    m.insert(0, "time", time)
-    m["net"] = m[list(MUSCLES)].sum(axis=1)
-    return m
-
-
-# --- co-contraction -------------------------------------------------------------------------------------------
-def test_no_opposing_moment_is_no_cocontraction():
-    m = moment_table(np.linspace(0, 1, 11), {"BIClong": 2.0, "BRA": 1.0})
-    assert metrics.antagonist_share_pct(m) == 0.0
-
-
-def test_antagonist_share_hand_computed():
-    """Flexors 3 N·m against a triceps -1 N·m: the antagonist carries 1 of 4 N·m, 25 %; the same with the roles
-    swapped halfway (an extension phase) is still 25 %, the antagonist being the biceps there."""
-    t = np.linspace(0, 1, 101)
-    assert metrics.antagonist_share_pct(moment_table(t, {"BIClong": 3.0, "TRIlong": -1.0})) == pytest.approx(25.0)
-    flexing = t < 0.5
-    swapped = moment_table(t, {"BIClong": np.where(flexing, 3.0, 1.0), "TRIlong": np.where(flexing, -1.0, -3.0)})
-    assert metrics.antagonist_share_pct(swapped) == pytest.approx(25.0)
-    assert metrics.antagonist_share_pct(moment_table(t, {})) is None
-
-
-def test_triceps_force_while_the_muscles_flex_the_elbow():
-    t = np.linspace(0, 1, 5)  # net moment flexes at the first three samples (0, 0.25, 0.5 s)
-    m = moment_table(t, {"BIClong": [3.0, 3.0, 3.0, 0.0, 0.0], "TRIlong": [-1.0, -1.0, -1.0, -2.0, -2.0]})
-    forces = pd.DataFrame({"time": t, **{mu: 0.0 for mu in MUSCLES}})
-    forces["TRIlong"], forces["TRImed"] = [30.0, 40.0, 0.0, 99.0, 99.0], [0.0, 0.0, 50.0, 0.0, 0.0]
-    out = metrics.triceps_in_flexion(m, forces)
-    assert out["triceps_rms_in_flexion_n"] == pytest.approx(np.sqrt((30**2 + 40**2 + 50**2) / 3))
-    # flexion at 0-0.5 s and, by the trapezoid rule, half of the 0.5-0.75 s interval: 0.625 of 1 s
-    assert out["flexion_time_fraction"] == pytest.approx(0.625)
 
 
 def test_rrms_fm_hand_computed():

@@ -5,8 +5,9 @@ Each solve folder results/tasks/<study>/<task>/<variant>/ holds what the OCP sta
 stats.json, and for OpenSim (with the exported model.osim) the motion (motion.mot, degrees) and, for the muscle
 models, the forces acting at the same times (muscle_forces.sto, the muscles' names as columns); and for the muscle
 models the muscles' elbow moments (elbow_moments.csv), the triceps' force while the elbow flexes and the share of
-the shoulder's flexion torque (inverse dynamics) the muscles carry (stats.json "cocontraction",
-exomuscle.tasks.metrics), beside the sharing responses every solve with muscles has (muscles.sharing).
+the shoulder's flexion torque (inverse dynamics) the muscles carry (stats.json "cocontraction":
+exomuscle.muscles.cocontraction, exomuscle.tasks.metrics), beside the sharing responses every solve with muscles has
+(muscles.sharing).
 """
 from __future__ import annotations
 
@@ -19,11 +20,12 @@ from exomuscle.core.io import write_table_csv
 from exomuscle.core.vocabulary import ARM_ONLY
 from exomuscle.export.motion import write_motion, write_muscle_forces
 from exomuscle.model.definition import Model
+from exomuscle.muscles.cocontraction import triceps_in_flexion
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.moments import moments_about
 from exomuscle.ocp.results import acting_controls, control_table, state_table, write_solve
 from exomuscle.ocp.study_models import build
-from exomuscle.tasks.metrics import SHOULDER, shoulder_flexion_by_muscles_pct, triceps_in_flexion
+from exomuscle.tasks.metrics import SHOULDER, shoulder_flexion_by_muscles_pct
 
 log = logging.getLogger(__name__)
 

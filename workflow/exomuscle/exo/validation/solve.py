@@ -30,6 +30,7 @@ from exomuscle.exo.device.motors import load_catalogue
 from exomuscle.exo.device.part import device_part
 from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.model.definition import Model
+from exomuscle.muscles.cocontraction import cocontraction
 from exomuscle.muscles.definition import MUSCLES
 from exomuscle.muscles.moments import moments_about
 from exomuscle.ocp.engine import OCP
@@ -37,7 +38,6 @@ from exomuscle.ocp.results import acting_controls, control_table, state_table, w
 from exomuscle.ocp.strategies import best_of
 from exomuscle.ocp.study_models import ELBOW, StudyModel, solver_settings
 from exomuscle.ocp.task_data import TaskData
-from exomuscle.tasks.metrics import cocontraction
 
 log = logging.getLogger(__name__)
 ELBOW_MOTOR = "elbow_flexion"

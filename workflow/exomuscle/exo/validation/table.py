@@ -11,8 +11,8 @@ import pandas as pd
 from exomuscle.core.io import write_table_csv
 from exomuscle.core.resources import resource
 from exomuscle.exo.validation.solve import ELBOW, rms, user_torque_ratio_pct
+from exomuscle.muscles.cocontraction import antagonist_share_pct
 from exomuscle.muscles.definition import MUSCLES
-from exomuscle.tasks.metrics import antagonist_share_pct
 
 THESIS = resource("thesis", "thesis_table_5_2_5_3.csv")
 THESIS_COLUMNS = ("rms_qh_elbow_without_nm", "rms_qh_elbow_with_nm", "variation_pct", "c_pct")
