@@ -19,8 +19,11 @@ include: "workflow/rules/weights.smk"
 include: "workflow/rules/tasks.smk"
 include: "workflow/rules/moco.smk"
 include: "workflow/rules/emg.smk"
-include: "workflow/rules/exo.smk"
+include: "workflow/rules/exo_common.smk"
+include: "workflow/rules/exo_customisation.smk"
+include: "workflow/rules/exo_sizing.smk"
 include: "workflow/rules/exo_validation.smk"
+include: "workflow/rules/exo_misalignment.smk"
 include: "workflow/rules/report.smk"
 
 

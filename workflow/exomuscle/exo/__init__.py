@@ -1,5 +1,6 @@
 """The exoskeleton of the study (chapter 5): its model and, one sub-package each, the four stages of its rules
-(workflow/rules/exo_*.smk), which read their tasks with `inputs`.
+(workflow/rules/exo_customisation, exo_sizing, exo_validation and exo_misalignment.smk); `inputs` reads the rules'
+task inputs back onto one subject model.
 
 - `device`, the model: the study's device (chapter 5.1, Figure 5.1) as a multibody model attached to the user's arm.
   `definition`: the device as plain data (joints, links' inertia, cuts, motors, springs), JSON in and out;

@@ -1,7 +1,7 @@
-# The exoskeleton (chapter 5.1): the study's device customised to the subject over the tasks' identified
-# kinematics (Eq. 5.1-5.3, exomuscle.exo.customisation.problem), checked on every frame, its brace wrenches along each
-# task and a figure of it on the arm; then the dynamic sizing (Eq. 5.4-5.6, Table 5.1), one job per trial, and
-# its table. EXO, EXO_DIR, SIZING, exo_outputs(), exo_task_inputs() and the sizing_* functions are in common.smk.
+# The exoskeleton's customisation (chapter 5.1): the study's device customised to the subject over the tasks'
+# identified kinematics (Eq. 5.1-5.3, exomuscle.exo.customisation), checked on every frame, its brace wrenches along
+# each task, the device on the subject for OpenSim and a figure of it on the arm; and the same refitted to each other
+# user of exo.validation.tasks. Its paths and input functions are in exo_common.smk.
 
 
 rule exo_customise:
@@ -35,7 +35,7 @@ rule exo_customise:
 
 # The device refitted to another user (a subject of exo.validation.tasks who did not record exo.tasks): the same
 # customisation over that subject's validation tasks, with exo.users.<subject> in place of exo.customisation's
-# values; the validation of those tasks reads its device.json (exo_device in common.smk).
+# values; the validation of those tasks reads its device.json (exo_device in exo_common.smk).
 use rule exo_customise as exo_customise_user with:
     input:
         unpack(lambda w: exo_task_inputs(tasks=exo_user_tasks(w.subject), key="exo.validation.tasks")),
@@ -152,55 +152,3 @@ use rule exo_figure as exo_figure_user with:
         f"logs/{STUDY}/exo/users/{{subject}}_figure.log",
     benchmark:
         f"benchmarks/out/{STUDY}/exo/users/{{subject}}_figure.tsv"
-
-
-rule exo_sizing_trial:
-    input:
-        unpack(exo_task_inputs),
-        unpack(sizing_basis_input),
-        device=f"{EXO_DIR}/device.json",
-        resources=EXO_RESOURCES,
-    output:
-        record=f"{SIZING_DIR}/{{trial}}.json",
-    params:
-        sizing=lambda w: sizing_params(w.trial),
-        tasks=EXO["tasks"],
-        lab_up_axis=config["recordings"]["lab_up_axis"],
-        gravity=config["dynamics"]["gravity_m_s2"],
-    wildcard_constraints:
-        trial="[A-Za-z0-9_]+",
-    threads: 1
-    log:
-        f"logs/{STUDY}/exo/sizing_{{trial}}.log",
-    benchmark:
-        f"benchmarks/out/{STUDY}/exo/sizing_{{trial}}.tsv"
-    conda:
-        ENV
-    resources:
-        mem_mb=3000,
-        runtime=60,
-    script:
-        "../scripts/exo_sizing_trial.py"
-
-
-rule exo_sizing:
-    localrule: True
-    input:
-        records=lambda w: [f"{SIZING_DIR}/{t}.json" for t in sizing_run()],
-    output:
-        sizing=f"{EXO_DIR}/sizing.csv",
-        tasks=f"{EXO_DIR}/sizing_tasks.csv",
-    params:
-        reference=SIZING["reference"],
-        user_joints=SIZING["user_joints"],
-    log:
-        f"logs/{STUDY}/exo/sizing.log",
-    benchmark:
-        f"benchmarks/out/{STUDY}/exo/sizing.tsv"
-    conda:
-        ENV
-    resources:
-        mem_mb=500,
-        runtime=5,
-    script:
-        "../scripts/exo_sizing.py"
