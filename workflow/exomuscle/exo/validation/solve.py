@@ -176,8 +176,9 @@ def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBra
     every user coordinate Bᵀ S_elbow τ_elbow (`<coord>_elbow_motor_nm`) and the forearm motors' spurious torques
     (`<coord>_spurious_nm`, spurious_torques); the brace wrenches applied to the user, in the segment's frame, long
     form as exo.customisation.stage.braces writes them: −(λ_I − λ_A) of each body cut, or with compliant braces the
-    bushings' K δ + D δ̇, with their deflection). With bushings, Bᵀ S τ is the motors' quasi-static transmission: what a
-    massless device in equilibrium on its braces would put on the user (h_vᵀ w = S τ)."""
+    bushings' K δ (no damping: exo.device.compliant.Bushing), with their deflection). With bushings, Bᵀ S τ is the
+    motors' quasi-static transmission: what a massless device in equilibrium on its braces would put on the user
+    (h_vᵀ w = S τ)."""
     device = sdev.device
     traj = sol.trajectory
     t = ocp.grid.t_points
