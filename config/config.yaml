@@ -57,6 +57,7 @@ ocp:
   controls: collocation
   force_rate_weight: 1.0e-3
   force_rate_order: 2
+  initial_forces: floor
   points_per_job: 4
   beta_elbow: 1000.0
   generalised_forces:
