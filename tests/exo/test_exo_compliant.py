@@ -181,16 +181,17 @@ def test_in_the_ocp_stiff_bushings_give_the_rigid_braces_solution(study, model, 
 
 @pytest.mark.slow
 def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimum(study, model, efe_data):
-    """AMM, Crowninshield, the study's weights, E.FE on 6 intervals, measured stiffness: from the declared initial
-    guess IPOPT ends in a local optimum (C 69 %); started from the rigid braces' solution (CompliantBraces.
-    warm_start, what the pipeline does) it ends lower (C 48 %), in fewer iterations."""
+    """AMM, Crowninshield, the study's weights, E.FE on 6 intervals, measured stiffness, the force-rate term on first
+    differences (where this case has two optima): from the declared initial guess IPOPT ends in a local optimum
+    (C 69 %); started from the rigid braces' solution (CompliantBraces.warm_start, what the pipeline does) it ends
+    lower (C 48 %), in fewer iterations."""
     from exomuscle.exo.device.part import device_part
     from exomuscle.ocp.engine import OCP
     from exomuscle.ocp.strategies import best_of
     from exomuscle.ocp.study_models import OCPSettings, StudyModel
 
     _, sdev, _ = study
-    settings = OCPSettings(model="amm", cost="cr", n_intervals=6, codegen=False)
+    settings = OCPSettings(model="amm", cost="cr", n_intervals=6, codegen=False, force_rate_order=1)
     arm = StudyModel(model, settings)
     weights = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9, "p_A": 1e-6}
     reference = OCP(arm.problem(), efe_data, settings.transcription()).solve(
