@@ -173,6 +173,19 @@ class CompliantBraces:
         q, qd = ca.vertcat(sdev.q_u, sdev.q_v), ca.vertcat(qd_u, qd_v)
         self.bias = ca.Function("brace_bias", [sdev.q_u, sdev.q_v, qd_u, qd_v],
                                 [ca.jtimes(ca.jtimes(h_b, q, qd), q, qd)])  # γ_b: δ̈ = h_u q̈ + h_v q̈_E + γ_b
+        # what the OCP part differentiates: δ's rates as forward directional derivatives and the wrench's generalised
+        # forces hᵀ w as one reverse sweep (the explicit Jacobians above are the numeric side's; see
+        # SymbolicDevice.loop_rates for why)
+        qdd_u, qdd_v = ca.SX.sym("qdd_u", sdev.n_u), ca.SX.sym("qdd_v", sdev.n_v)
+        delta_dot = ca.jtimes(h_b, q, qd)
+        delta_ddot = ca.jtimes(delta_dot, ca.vertcat(q, qd), ca.vertcat(qd, ca.vertcat(qdd_u, qdd_v)))
+        self.rates = ca.Function("brace_deflection_rates", [sdev.q_u, sdev.q_v, qd_u, qd_v, qdd_u, qdd_v],
+                                 [delta_dot, delta_ddot])
+        w = ca.SX.sym("w", h_b.shape[0])
+        both = ca.jtimes(h_b, q, w, True)
+        self.transposed = ca.Function("brace_wrench_forces", [sdev.q_u, sdev.q_v, w],
+                                      [both[:sdev.n_u], both[sdev.n_u:]])  # (h_uᵀ w, h_vᵀ w)
+        self.delta = ca.Function("brace_deflection_only", [sdev.q_u, sdev.q_v], [h_b])
         self.K = np.tile(bushing.stiffness, len(self.braces))  # the default of the part's constant STIFFNESS
 
     def full(self, z):
@@ -213,33 +226,29 @@ class CompliantBraces:
             return T @ pt[label]
 
         def wrench(pt):
-            return self.wrench(pt["q"], pt["q_E"], pt.constant(STIFFNESS))
+            """K δ: the braces' wrench on the user."""
+            return pt.constant(STIFFNESS) * self.delta(pt["q"], full(pt, "q_E"))
 
-        def velocity(pt):
-            _, h_u, h_v = wrench(pt)
-            return h_u @ pt["qd"] + h_v @ full(pt, "qd_E")
-
-        def acceleration(pt):
-            _, h_u, h_v = wrench(pt)
-            return h_u @ pt["qdd"] + h_v @ full(pt, "qdd_E") + self.bias(pt["q"], full(pt, "q_E"), pt["qd"],
-                                                                          full(pt, "qd_E"))
+        def rates(pt):
+            return self.rates(pt["q"], full(pt, "q_E"), pt["qd"], full(pt, "qd_E"), pt["qdd"], full(pt, "qdd_E"))
 
         def equations_of_motion(pt):
-            w, _, h_v = wrench(pt)
             q_e = full(pt, "q_E")
+            _, on_device = self.transposed(pt["q"], q_e, wrench(pt))
             return T.T @ (sdev.inverse_dynamics(q_e, full(pt, "qd_E"), full(pt, "qdd_E"), pt.data("gravity"))
-                          - motors.forces(pt) - sdev.spring_forces(q_e, k, q0, F) + h_v.T @ w)
+                          - motors.forces(pt) - sdev.spring_forces(q_e, k, q0, F) + on_device)
 
         zeros = np.zeros(len(ind))
-        constraints = (PathConstraint("brace_deflection_velocity", velocity, zeros, zeros),
-                       PathConstraint("brace_deflection_acceleration", acceleration, zeros, zeros),
+        constraints = (PathConstraint("brace_deflection_velocity", lambda pt: rates(pt)[0], zeros, zeros),
+                       PathConstraint("brace_deflection_acceleration", lambda pt: rates(pt)[1], zeros, zeros),
                        PathConstraint("device_equations_of_motion", equations_of_motion, zeros, zeros))
         if self.dependent:
             dep = self.dependent
             constraints += (PathConstraint("coupled_joint_ranges", lambda pt: full(pt, "q_E")[dep],
                                            device.lower[dep], device.upper[dep]),)
         constraints += motors.constraints(lambda pt: full(pt, "qd_E"))
-        dynamics = (Dynamics(f"{name}_bushings", APPLIED, lambda pt: -wrench(pt)[1].T @ wrench(pt)[0]),)
+        dynamics = (Dynamics(f"{name}_bushings", APPLIED,
+                             lambda pt: -self.transposed(pt["q"], full(pt, "q_E"), wrench(pt))[0]),)
         return Part(name, algebraic=blocks, controls=motors.controls(), terms=motors.terms(motor_weight),
                     dynamics=dynamics, constraints=constraints,
                     responses=(motors.responses, self.deflection_responses),

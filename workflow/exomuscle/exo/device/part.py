@@ -203,34 +203,28 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
               block("lambda_I", eq, -np.inf, np.inf, scale=10.0),
               block("lambda_A", eq, -np.inf, np.inf, scale=10.0))
 
-    def jacobians(pt):
-        return sdev.loop_jacobians(pt["q"], pt["q_E"])
+    def rates(pt):
+        return sdev.loop_rates(pt["q"], pt["q_E"], pt["qd"], pt["qd_E"], pt["qdd"], pt["qdd_E"])
 
-    def velocity(pt):
-        _, h_u, h_v = jacobians(pt)
-        return h_u @ pt["qd"] + h_v @ pt["qd_E"]
-
-    def acceleration(pt):
-        _, h_u, h_v = jacobians(pt)
-        return h_u @ pt["qdd"] + h_v @ pt["qdd_E"] + sdev.loop_bias(pt["q"], pt["q_E"], pt["qd"], pt["qd_E"])
+    def transposed(pt, multiplier):
+        return sdev.loop_transposed(pt["q"], pt["q_E"], pt[multiplier])
 
     def inertial(pt):
-        _, _, h_v = jacobians(pt)
-        return h_v.T @ pt["lambda_I"] - sdev.inverse_dynamics(pt["q_E"], pt["qd_E"], pt["qdd_E"], pt.data("gravity"))
+        return transposed(pt, "lambda_I")[1] - sdev.inverse_dynamics(pt["q_E"], pt["qd_E"], pt["qdd_E"],
+                                                                      pt.data("gravity"))
 
     def actuation(pt):
-        _, _, h_v = jacobians(pt)
-        return h_v.T @ pt["lambda_A"] - (motors.forces(pt) + sdev.spring_forces(pt["q_E"], *spring_values(pt)))
+        return transposed(pt, "lambda_A")[1] - (motors.forces(pt) + sdev.spring_forces(pt["q_E"], *spring_values(pt)))
 
     zeros_h, zeros_v = np.zeros(nh), np.zeros(nv)
-    constraints = (PathConstraint("loop_position", lambda pt: jacobians(pt)[0], zeros_h, zeros_h),
-                   PathConstraint("loop_velocity", velocity, zeros_h, zeros_h),
-                   PathConstraint("loop_acceleration", acceleration, zeros_h, zeros_h),
+    constraints = (PathConstraint("loop_position", lambda pt: sdev.loop(pt["q"], pt["q_E"]), zeros_h, zeros_h),
+                   PathConstraint("loop_velocity", lambda pt: rates(pt)[0], zeros_h, zeros_h),
+                   PathConstraint("loop_acceleration", lambda pt: rates(pt)[1], zeros_h, zeros_h),
                    PathConstraint("brace_inertial", inertial, zeros_v, zeros_v),
                    PathConstraint("brace_actuation", actuation, zeros_v, zeros_v))
     constraints += motors.constraints(lambda pt: pt["qd_E"])
-    dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_I"]),
-                Dynamics(f"{name}_motors_springs", APPLIED, lambda pt: -jacobians(pt)[1].T @ pt["lambda_A"]))
+    dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, lambda pt: -transposed(pt, "lambda_I")[0]),
+                Dynamics(f"{name}_motors_springs", APPLIED, lambda pt: -transposed(pt, "lambda_A")[0]))
 
     def motor_responses(sol) -> dict:
         values = sol.trajectory.parameters["springs"][:, 0] if free_springs else np.r_[k, q0, F]

@@ -4,10 +4,14 @@ device's inverse dynamics ID_e and its springs' generalised forces.
 The user's segment poses come from the human model's `SymbolicModel` (same thorax frame, same Rodrigues
 rotations), so h depends on the user's coordinates q_u exactly as the arm's kinematics do.
 
-ID_e is written as the projected Newton-Euler equations (Kane's form of virtual power):
-ID_e = Σ_links J_vᵀ m (a_G − g) + J_ωᵀ (I ω̇ + ω × I ω), with the COM velocity and the angular velocity
-obtained by differentiating the link poses, so it needs no joint-type-specific recursion and is independent
-of the human model's recursive Newton-Euler (the tests compare the two on a shared case).
+ID_e is the recursive Newton-Euler algorithm on the device's joint tree, in thorax-frame vectors: link angular
+velocities and accelerations and origin accelerations outwards (gravity as the root's acceleration −g), each link's
+inertial wrench, the subtree wrenches inwards, and each joint's torque as the axis component of its subtree's
+moment about the axis (its force along the axis for a prismatic joint). Its cost is linear in the links. The
+projected Newton-Euler form, Σ J_vᵀ m (a_G − g) + J_ωᵀ (I ω̇ + ω × I ω) with the Jacobians of the link poses, gives
+the same torques with an expression an order of magnitude larger, whose Hessian the coupled validation NLP would
+evaluate at every point (`benchmarks/exo_point_functions.py` counts what it compiles); the tests keep that form as
+the independent reference.
 """
 from __future__ import annotations
 
@@ -104,30 +108,79 @@ class SymbolicDevice:
         return ca.Function("loop_bias", [self.q_u, self.q_v, qd_u, qd_v], [gamma],
                            ["q_u", "q_v", "qd_u", "qd_v"], ["gamma"])
 
+    @cached_property
+    def loop_rates(self) -> ca.Function:
+        """(q_u, q_v, qd_u, qd_v, qdd_u, qdd_v) -> (ḣ, ḧ): the loop residual's first and second time derivatives,
+        h_u q̇_u + h_v q̇_v and h_u q̈_u + h_v q̈_v + γ, as forward directional derivatives of h. They never form
+        h_u, h_v or γ, so their expressions, and the OCP's Hessian of them, stay a few times h's own."""
+        qd_u, qd_v = ca.SX.sym("qd_u", self.n_u), ca.SX.sym("qd_v", self.n_v)
+        qdd_u, qdd_v = ca.SX.sym("qdd_u", self.n_u), ca.SX.sym("qdd_v", self.n_v)
+        q, qd, qdd = ca.vertcat(self.q_u, self.q_v), ca.vertcat(qd_u, qd_v), ca.vertcat(qdd_u, qdd_v)
+        hdot = ca.jtimes(self.h_expr, q, qd)
+        hddot = ca.jtimes(hdot, ca.vertcat(q, qd), ca.vertcat(qd, qdd))
+        return ca.Function("loop_rates", [self.q_u, self.q_v, qd_u, qd_v, qdd_u, qdd_v], [hdot, hddot],
+                           ["q_u", "q_v", "qd_u", "qd_v", "qdd_u", "qdd_v"], ["hdot", "hddot"])
+
+    @cached_property
+    def loop_transposed(self) -> ca.Function:
+        """(q_u, q_v, λ) -> (h_uᵀ λ, h_vᵀ λ): a multiplier's generalised forces on both sides of the loop, one reverse
+        sweep of h instead of its two Jacobians."""
+        lam = ca.SX.sym("lambda", self.n_h)
+        q = ca.vertcat(self.q_u, self.q_v)
+        both = ca.jtimes(self.h_expr, q, lam, True)
+        return ca.Function("loop_transposed", [self.q_u, self.q_v, lam], [both[:self.n_u], both[self.n_u:]],
+                           ["q_u", "q_v", "lambda"], ["h_u_T_lambda", "h_v_T_lambda"])
+
     # --- dynamics ---------------------------------------------------------------------------------------
     @cached_property
     def inverse_dynamics(self) -> ca.Function:
         """(q_v, qd_v, qdd_v, g) -> ID_e (n_v): the device links' inertia and gravity as generalised forces
-        on its own coordinates, g the gravity vector in the thorax frame."""
+        on its own coordinates, g the gravity vector in the thorax frame (recursive Newton-Euler)."""
         q, qd, qdd = self.q_v, ca.SX.sym("qd_v", self.n_v), ca.SX.sym("qdd_v", self.n_v)
         g = ca.SX.sym("g", 3)
-        tau = ca.SX.zeros(self.n_v)
+        zero = ca.SX.zeros(3)
+        omega, alpha, accel = {ROOT: zero}, {ROOT: zero}, {ROOT: -g}  # origin accelerations, gravity at the root
+        axes, pivots = [], []
+        for i, j in enumerate(self.device.joints):
+            R_p, p_p, p_c = self._R[j.parent], self._p[j.parent], self._p[j.child]
+            w_p, a_p = omega[j.parent], alpha[j.parent]
+            z = R_p @ ca.DM(j.axis)  # fixed in the parent
+            if j.kind == PRISMATIC:
+                d = p_c - p_p
+                omega[j.child], alpha[j.child] = w_p, a_p
+                accel[j.child] = (accel[j.parent] + ca.cross(a_p, d) + ca.cross(w_p, ca.cross(w_p, d))
+                                  + 2 * ca.cross(w_p, z * qd[i]) + z * qdd[i])
+                pivots.append(None)
+            else:  # the axis point is fixed in both links: the child's origin turns about it
+                s = p_p + R_p @ _col(j.axis_point)
+                accel_s = accel[j.parent] + ca.cross(a_p, s - p_p) + ca.cross(w_p, ca.cross(w_p, s - p_p))
+                omega[j.child] = w_p + z * qd[i]
+                alpha[j.child] = a_p + z * qdd[i] + ca.cross(w_p, z * qd[i])
+                r = p_c - s
+                accel[j.child] = (accel_s + ca.cross(alpha[j.child], r)
+                                  + ca.cross(omega[j.child], ca.cross(omega[j.child], r)))
+                pivots.append(s)
+            axes.append(z)
+        force = {link: ca.SX.zeros(3) for link in omega}  # each subtree's inertial wrench: force, moment about
+        moment = {link: ca.SX.zeros(3) for link in omega}  # the link's origin
         for link, body in self.device.inertia.items():
-            if body.mass == 0.0:
+            if body.mass == 0.0 or link == ROOT:
                 continue
-            R, p = self.link_pose(link)
-            com = p + R @ ca.DM(body.com)
-            J_v = ca.jacobian(com, q)
-            v = J_v @ qd
-            a = ca.jtimes(v, q, qd) + J_v @ qdd
-            Rdot = ca.reshape(ca.jtimes(ca.vec(R), q, qd), 3, 3)
-            W = Rdot @ R.T  # ω× in the thorax frame
-            omega = ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
-            J_w = ca.jacobian(omega, qd)
-            omega_dot = ca.jtimes(omega, q, qd) + J_w @ qdd
+            R, w, a = self._R[link], omega[link], alpha[link]
+            r = R @ ca.DM(body.com)
+            f = body.mass * (accel[link] + ca.cross(a, r) + ca.cross(w, ca.cross(w, r)))
             I_world = R @ ca.DM(np.asarray(body.inertia)) @ R.T
-            tau += J_v.T @ (body.mass * (a - g)) + J_w.T @ (I_world @ omega_dot + ca.cross(omega, I_world @ omega))
-        return ca.Function("device_inverse_dynamics", [q, qd, qdd, g], [tau],
+            force[link] = f
+            moment[link] = I_world @ a + ca.cross(w, I_world @ w) + ca.cross(r, f)
+        tau = [None] * self.n_v
+        for i in reversed(range(len(self.device.joints))):
+            j = self.device.joints[i]
+            f, m, p_c = force[j.child], moment[j.child], self._p[j.child]
+            tau[i] = (ca.dot(axes[i], f) if pivots[i] is None
+                      else ca.dot(axes[i], m + ca.cross(p_c - pivots[i], f)))
+            force[j.parent] = force[j.parent] + f
+            moment[j.parent] = moment[j.parent] + m + ca.cross(p_c - self._p[j.parent], f)
+        return ca.Function("device_inverse_dynamics", [q, qd, qdd, g], [ca.vertcat(*tau)],
                            ["q_v", "qd_v", "qdd_v", "g"], ["tau"])
 
     @cached_property
