@@ -1,6 +1,8 @@
 """Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
-each; with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
+each, with rigid braces both ways the pipeline can solve them (exo.validation.device_kinematics: `coupled`, the
+device's coordinates in the NLP, and `prescribed`, its kinematics solved once along the task, with the prescription
+error of the solution); with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
 multiplies it) with compliant braces (exo.device.compliant) in place of the rigid body cuts, each started from the rigid
 braces' solution through exo.bushing's continuation as the pipeline's solves are, and the figures that compare them
 (C, the muscles' elbow torque, the braces' deflection).
@@ -94,14 +96,16 @@ def main() -> None:
         print_row(rows[-1])
         device = with_motors(Device.from_json(device_json), validation["motors"])
         muscle_torque = {"none": rms(ocp.problem.context.muscle_elbow_torque(rows[-1]["solution"])[0])}
-        braces = [("exo", None)]
+        braces = [("exo", None), ("prescribed", None)]
         measured = Bushing.from_config(config["exo"]["bushing"])
         for scale in ([] if args.bushing is None else args.bushing or [1.0]):
             braces.append((f"bushing×{scale:g}", dataclasses.replace(measured.scaled(scale),
                                                                      continuation=measured.continuation)))
         for label, bushing in braces:
-            ocp, arm, _, compliant = build_with_device(inputs, device, args.cost, *common,
-                                                       codegen=not args.no_codegen, bushing=bushing)
+            kinematics = "prescribed" if label == "prescribed" else "coupled"
+            ocp, arm, _, compliant, prescribed = build_with_device(inputs, device, args.cost, *common,
+                                                                   codegen=not args.no_codegen, bushing=bushing,
+                                                                   kinematics=kinematics)
             device_weights = {**weights, "p_A": validation["motor_weight"]}
             if compliant is None:
                 sol, steps = ocp.solve(device_weights), []
@@ -109,19 +113,24 @@ def main() -> None:
                 sol, steps = compliant.solve(ocp, device_weights, rows[1]["solution"])
             rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
             print_row(rows[-1])
+            if prescribed is not None:
+                rows[-1]["prescription_error"] = prescribed.prescription_error(sol)
+                print("#   prescription error: " + ", ".join(f"{k} {v:.3g}"
+                                                           for k, v in rows[-1]["prescription_error"].items()))
             muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])
             if compliant is not None:
                 rows[-1].update(compliant.deflection_responses(sol), continuation=steps)
                 print("#   continuation: " + ", ".join(f"×{s['stiffness_factor']:g} {s['iterations']} it "
                                                         f"{s['wall_s']:.1f} s {s['status']}" for s in steps))
-        print(f"# with the device: {rows[1]['solve_s'] / rows[0]['solve_s']:.1f}x the solve time, "
-              f"{rows[1]['build_s'] / rows[0]['build_s']:.1f}x the build time")
+        for r in rows[1:3]:
+            print(f"# with the device ({r['device']}): {r['solve_s'] / rows[0]['solve_s']:.1f}x the solve time, "
+                  f"{r['build_s'] / rows[0]['build_s']:.1f}x the build time")
         for r in rows[1:]:
             r["c_pct"] = 100.0 * muscle_torque[r["device"]] / muscle_torque["none"]
             print(f"# {r['device']}: C = {r['c_pct']:.3g} % (muscles' elbow torque RMS {muscle_torque[r['device']]:.4g} "
                   f"against {muscle_torque['none']:.4g} N·m without the device)")
-        for r in rows[2:]:
-            print(f"# {r['device']}: {r['solve_s'] / rows[1]['solve_s']:.1f}x the rigid braces' solve time; RMS "
+        for r in rows[3:]:
+            print(f"# {r['device']}: {r['solve_s'] / rows[1]['solve_s']:.1f}x the coupled rigid braces' solve time; RMS "
                   "deflection " + ", ".join(f"{b} {r['brace_deflection_rms_mm'][b]:.2f} mm / "
                                             f"{r['brace_rotation_rms_deg'][b]:.2f}°" for b in r["brace_deflection_rms_mm"]))
         for r in rows:

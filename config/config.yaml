@@ -250,6 +250,7 @@ exo:
              elbow_flexion: XH540-W270, pro_sup: XM430-W350}
     motor_weight: 1.0e-6
     codegen: true
+    device_kinematics: prescribed
   misalignment:
     enabled: false
     tasks: []

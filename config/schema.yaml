@@ -1364,7 +1364,7 @@ properties:
         default: {}
         properties:
           enabled:
-            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default - its nine solves with the device take minutes each (ES with Crowninshield - 108 s to build, compile included, and 50 s to solve; benchmarks/exo_validation.py); run `snakemake exo_validation` or set it true.
+            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default; run `snakemake exo_validation` or set it true (benchmarks/exo_validation.py gives what one solve costs).
             type: boolean
             default: false
           tasks:
@@ -1391,9 +1391,14 @@ properties:
             exclusiveMinimum: 0
             default: 1.0e-6
           codegen:
-            description: "Compile the validation NLP's point functions to C (shared compile cache), as every other OCP job; false evaluates them in CasADi's virtual machine. With the device the compile is long: the tiny study's point Hessian took 631 s at -O0 (its -Og build ran out of its 6 s CPU budget) on 2 cores shared by other jobs, once per cost and subject."
+            description: "Compile the validation NLP's point functions to C (shared compile cache), as every other OCP job; false evaluates them in CasADi's virtual machine. With the device coupled (device_kinematics) the compile is long; benchmarks/exo_point_functions.py counts what is compiled."
             type: boolean
             default: true
+          device_kinematics:
+            description: "How the rigid braces' device enters the NLP (the validation's solves and the misalignment sweep's rigid ones). prescribed - its kinematics solved once by Newton along the task (exo.device.prescribed): B, the device's inertia seen by the user (times the solved accelerations), its weight and velocity terms and the motors' transmission as task data, so a solve costs about the arm's; stats.json's prescription_error checks the solved motion against the prescription. coupled - its coordinates, rates and loop multipliers as NLP variables with the loop closed at every collocation point (exo.device.part), exact for any motion but an order of magnitude slower (benchmarks/exo_validation.py gives both). Compliant braces are always coupled."
+            type: string
+            enum: [prescribed, coupled]
+            default: prescribed
       misalignment:
         description: "The study's misalignment hypothesis tested (beyond chapter 5.4; exomuscle.exo.misalignment): the validation's device with one group of its motorised axes moved off the anatomical axes they assist, each offset solved like the validation (its motors, motor_weight and weights) for each of `tasks` and `costs`, one job per (offset, task, cost) in results/exo/<study>/misalignment/<axis>/<offset>/<task>/<cost>/; the aligned point is the validation's own solve. results/exo/<study>/misalignment.csv, misalignment_vs_thesis.csv and results/figures/<study>/exo/misalignment.png. Target `snakemake exo_misalignment`."
         type: object

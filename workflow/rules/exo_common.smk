@@ -166,7 +166,7 @@ def exo_validation_in_all():
 def exo_validation_params():
     """What a solve with the device reads beyond the OCP build (validation and sweep alike)."""
     return {**ocp_build_params(), "weights": FORCES["weights"], "motors": EXO_VAL["motors"],
-            "motor_weight": EXO_VAL["motor_weight"],
+            "motor_weight": EXO_VAL["motor_weight"], "device_kinematics": EXO_VAL["device_kinematics"],
             "study_weights": lambda w: config["ocp"]["study_weights"][vocab.variant_of("amm", w.cost)]
             if FORCES["weights"] == "study" else None}
 

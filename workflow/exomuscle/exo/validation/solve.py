@@ -28,6 +28,7 @@ from exomuscle.exo.device.definition import Device
 from exomuscle.exo.device.loop import Loop, brace_wrenches
 from exomuscle.exo.device.motors import load_catalogue
 from exomuscle.exo.device.part import device_part
+from exomuscle.exo.device.prescribed import PrescribedDevice
 from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.model.definition import Model
 from exomuscle.muscles.cocontraction import cocontraction
@@ -122,21 +123,33 @@ def inverse_dynamics_table(inputs: dict, device_json: str, lab_up_axis: str, gra
     return table
 
 
+DEVICE_KINEMATICS = ("prescribed", "coupled")
+
+
 def build(inputs: dict, device: Device, cost: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
-          gravity_m_s2: float, codegen: bool = True, bushing: Bushing | None = None
-          ) -> tuple[OCP, StudyModel, SymbolicDevice, CompliantBraces | None]:
-    """The AMM OCP of one task and cost with the device attached (the engine's problem plus exo.device.part, or with
-    `bushing` the compliant braces' part of exo.device.compliant, returned last); `codegen` False evaluates the point
-    functions in CasADi's virtual machine instead of compiling them (exo.validation)."""
+          gravity_m_s2: float, codegen: bool = True, bushing: Bushing | None = None, kinematics: str = "coupled"
+          ) -> tuple[OCP, StudyModel, SymbolicDevice, CompliantBraces | None, PrescribedDevice | None]:
+    """The AMM OCP of one task and cost with the device attached, and what built it: with rigid braces the device's
+    kinematics `prescribed` by the task (exo.device.prescribed, returned last) or `coupled` to the user's in the NLP
+    (exo.device.part); with `bushing`, compliant braces (exo.device.compliant, returned fourth), always coupled.
+    `codegen` False evaluates the point functions in CasADi's virtual machine instead of compiling them."""
+    if kinematics not in DEVICE_KINEMATICS:
+        raise ValueError(f"exo.validation.device_kinematics: {kinematics!r} is not one of {DEVICE_KINEMATICS}")
     model, data = load_task(inputs, lab_up_axis, gravity_m_s2)
     settings = dataclasses.replace(solver_settings(f"amm-{cost}", solver_cfg, muscles_cfg), codegen=codegen)
     arm = StudyModel(model, settings)
     sdev = SymbolicDevice(device, arm.sym)
-    compliant = None if bushing is None else CompliantBraces(sdev, bushing)
-    part = (device_part(sdev, velocity_bound=settings.velocity_bound) if compliant is None
-            else compliant.part(velocity_bound=settings.velocity_bound))
+    compliant = prescribed = None
+    if bushing is not None:
+        compliant = CompliantBraces(sdev, bushing)
+        part = compliant.part(velocity_bound=settings.velocity_bound)
+    elif kinematics == "prescribed":
+        prescribed = PrescribedDevice(sdev)
+        part, data = prescribed.part(), prescribed.task_data(data)
+    else:
+        part = device_part(sdev, velocity_bound=settings.velocity_bound)
     ocp = OCP(arm.problem().with_part(part, name=f"amm-{cost}+exoskeleton"), data, settings.transcription())
-    return ocp, arm, sdev, compliant
+    return ocp, arm, sdev, compliant, prescribed
 
 
 def motor_on_user(sdev: SymbolicDevice, q_u: np.ndarray, q_v: np.ndarray, torque: np.ndarray,
@@ -170,21 +183,26 @@ def spurious_torques(sdev: SymbolicDevice, q_u: np.ndarray, q_v: np.ndarray, tau
     return out
 
 
-def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBraces | None = None
-                    ) -> tuple[pd.DataFrame, pd.DataFrame]:
+def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBraces | None = None,
+                    prescribed: PrescribedDevice | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """At the collocation points of a solve: (time, each motor's torque, the elbow motor's generalised force on
     every user coordinate Bᵀ S_elbow τ_elbow (`<coord>_elbow_motor_nm`) and the forearm motors' spurious torques
     (`<coord>_spurious_nm`, spurious_torques); the brace wrenches applied to the user, in the segment's frame, long
     form as exo.customisation.stage.braces writes them: −(λ_I − λ_A) of each body cut, or with compliant braces the
     bushings' K δ (no damping: exo.device.compliant.Bushing), with their deflection). With bushings, Bᵀ S τ is the
     motors' quasi-static transmission: what a massless device in equilibrium on its braces would put on the user
-    (h_vᵀ w = S τ)."""
+    (h_vᵀ w = S τ). With the device's kinematics prescribed, its coordinates and the brace wrenches are those of the
+    loop closed again on the solved motion (PrescribedDevice.solved_state), with the solved motor torques."""
     device = sdev.device
     traj = sol.trajectory
     t = ocp.grid.t_points
     q = traj.points["q"].T
-    q_e = traj.points["q_E"].T if compliant is None else compliant.device_coordinates(sol)
     tau = traj.controls_at_points("Q_A").T
+    if prescribed is not None:
+        state = prescribed.solved_state(sol)
+        q_e = state.q_v
+    else:
+        q_e = traj.points["q_E"].T if compliant is None else compliant.device_coordinates(sol)
     k = [m.name for m in device.motors].index(ELBOW_MOTOR)
     names = ocp.problem.coordinates
     on_user = motor_on_user(sdev, q, q_e, tau[:, k], ELBOW_MOTOR)
@@ -192,7 +210,10 @@ def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBra
     motors = pd.DataFrame({"time": t, **{f"{m.name}_motor_torque_nm": tau[:, j] for j, m in enumerate(device.motors)},
                            **{f"{n}_elbow_motor_nm": on_user[:, j] for j, n in enumerate(names)},
                            **{f"{n}_spurious_nm": spurious[:, j] for j, n in enumerate(names)}})
-    if compliant is None:
+    if prescribed is not None:
+        forces = prescribed.loop.device_forces(state, ocp.sample["gravity"], tau, prescribed.springs)
+        wrenches, deflections = brace_wrenches(device, forces["lambda"]), {}
+    elif compliant is None:
         wrenches = brace_wrenches(device, (traj.points["lambda_I"] - traj.points["lambda_A"]).T)
         deflections = {}
     else:
@@ -220,16 +241,18 @@ def spurious_torque_rms_nm(motors: pd.DataFrame, names) -> float:
 def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_cfg: dict, muscles_cfg: dict,
                      lab_up_axis: str, gravity_m_s2: float, weights: dict[str, float], weights_source: str,
                      motor_weight: float, out_dir: str, codegen: bool = True, bushing: Bushing | None = None,
-                     starts: Mapping[str, str] | None = None) -> dict:
+                     starts: Mapping[str, str] | None = None, kinematics: str = "coupled") -> dict:
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
     (exo.device.compliant) in place of the rigid body cuts, solved from the rigid braces' solution of the same problem
     through exo.bushing's continuation (CompliantBraces.solve; stats.json's started_from records every solve), and its
     primal-dual solution kept in solution.npz. `starts` (label -> another compliant solve's solution.npz): the
-    cross-starts instead (ocp.strategies.best_of), the best of one solve from each."""
-    ocp, arm, sdev, compliant = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2,
-                                      codegen, bushing)
+    cross-starts instead (ocp.strategies.best_of), the best of one solve from each. `kinematics`: rigid braces with
+    the device's kinematics prescribed by the task or coupled (build); the rigid start of compliant braces is coupled,
+    as their blocks are."""
+    ocp, arm, sdev, compliant, prescribed = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis,
+                                                  gravity_m_s2, codegen, bushing, kinematics)
     weights = {**weights, "p_A": motor_weight}
     started = None
     if starts:
@@ -265,12 +288,14 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     forces = acting_controls(states, controls, list(MUSCLES))
     moments = moments_about(arm.model, muscles_cfg, states, forces)
     write_table_csv(out / "elbow_moments.csv", moments)
-    motors, braces = solution_series(ocp, sol, sdev, compliant)
+    motors, braces = solution_series(ocp, sol, sdev, compliant, prescribed)
     write_table_csv(out / "motors.csv", motors)
     write_table_csv(out / "braces.csv", braces)
     by_brace = braces.groupby("brace")
     extra = {"variant": f"amm-{cost}", "weights_source": weights_source,
              "braces": BUSHING if compliant else RIGID, "bushing": dataclasses.asdict(bushing) if compliant else None,
+             "device_kinematics": "coupled" if prescribed is None else "prescribed",
+             "prescription_error": None if prescribed is None else prescribed.prescription_error(sol),
              "started_from": started, "cocontraction": cocontraction(moments, forces),
              "device_motors": {m.name: m.catalogue_model for m in device.motors},
              "muscle_elbow_torque_rms_nm": rms(moments["net"]),

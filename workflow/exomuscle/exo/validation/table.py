@@ -43,6 +43,10 @@ def device_effect(solve: str, reference: str) -> dict:
            "elbow_motor_torque_rms_nm": s["elbow_motor_torque_rms_nm"],
            "spurious_torque_rms_nm": s["spurious_torque_rms_nm"],
            "rmse_traj_mm": s["rmse_traj_mm"], "rrmse_q_pct": s["rrmse_q_pct"],
+           "device_kinematics": s.get("device_kinematics", "coupled"),
+           # the prescribed kinematics' check (exo.device.prescribed): NaN when the device was coupled
+           "device_load_error_max_pct": (s.get("prescription_error") or {}).get("device_load_error_max_pct",
+                                                                                 float("nan")),
            # both from the elbow moments each solve wrote, measured alike
            "antagonist_share_without_pct": antagonist_share_pct(moments_without),
            "antagonist_share_with_pct": antagonist_share_pct(moments_with)}

@@ -1,0 +1,149 @@
+"""The device with its kinematics solved once along the identified motion: coordinate partitioning (the study's
+Eq. 2.15-2.17) done outside the NLP, so that the device enters the optimal control problem as known, time-varying
+coefficients of the user's equation.
+
+Why: in the coupled formulation (exo.device.part) every collocation point carries the device's coordinates, their
+rates and the loop's multipliers as variables, and IPOPT evaluates the Hessian of the loop's second time derivative
+and of the device's inverse dynamics at every point of every iteration: that, not the linear algebra, is what a
+solve with the device costs (`benchmarks/exo_point_functions.py`, `benchmarks/exo_validation.py`). Here Newton
+closes the loop at the task's own samples (exo.device.loop), and the user's equation gains
+    required  Bᵀ ID_e(q_E, q̇_E, q̈_E, g)        applied  Bᵀ S Q_A + Bᵀ Q_springs(q_E)
+with B, ID_e and Q_springs evaluated on the identified motion: data channels of the task, linear in the motor
+torques, so a solve costs about the arm's. ID_e is affine in the device's accelerations, q̈_E = B q̈_u + Ḃ q̇_u, so the
+load keeps the solved accelerations exactly: Bᵀ ID_e = Bᵀ M_E B q̈_u + b, with the device's mass matrix M_E and the
+rest b (velocity products, weight) prescribed; accelerations are where a tracked motion departs most from the
+identified one.
+
+What it assumes: the solved motion stays on the identified one, so that the device's configuration, and with it
+Bᵀ ID_e and Bᵀ S, are those of the identified motion. The OCP tracks that motion (RMSE_traj of a millimetre or so), and
+`prescription_error` measures the assumption on every solution: the loop closed again by Newton on the solved motion,
+and the device's load on the user there against the prescribed one. The coupled part remains for what needs the
+device's coordinates free: compliant braces (exo.device.compliant) and free springs (the dynamic sizing).
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import casadi as ca
+import numpy as np
+
+from exomuscle.exo.device.loop import Loop, LoopState
+from exomuscle.exo.device.motors import MotorSpec
+from exomuscle.exo.device.part import Motors
+from exomuscle.exo.device.symbolic import SymbolicDevice
+from exomuscle.ocp.parts import APPLIED, REQUIRED, Dynamics, Part
+from exomuscle.ocp.task_data import TaskData
+
+REQUIRED_CHANNEL, SPRINGS_CHANNEL = "exo_required", "exo_springs"  # b = Bᵀ ID_e − Bᵀ M_E B q̈_u, Bᵀ Q_springs (n_u)
+INERTIA_CHANNEL = "exo_inertia"  # Bᵀ M_E B (n_u × n_u, column-major): the device's inertia seen by the user
+TRANSMISSION_CHANNEL = "exo_transmission"  # Bᵀ S (n_u × n_motors, column-major)
+VELOCITY_CHANNEL = "exo_qd_E"  # q̇_E = B q̇_u (n_v): the motors' speeds
+
+
+class PrescribedDevice:
+    """One device on one user with its kinematics prescribed by the task: the channels it adds to the task data, the
+    OCP part that reads them, and the check of a solution. Build once per device and user."""
+
+    def __init__(self, sdev: SymbolicDevice, springs=None, catalogue: Mapping[str, MotorSpec] | None = None):
+        self.sdev, self.loop = sdev, Loop(sdev)
+        self.motors = Motors(sdev, catalogue)
+        self.springs = springs if springs is not None else sdev.default_spring_values()
+        self._cache: tuple[bytes, dict] | None = None
+        q, qd, qdd, g = (ca.SX.sym(n, k) for n, k in (("q", sdev.n_v), ("qd", sdev.n_v), ("qdd", sdev.n_v), ("g", 3)))
+        self._mass = ca.Function("device_mass_matrix", [q], [ca.jacobian(sdev.inverse_dynamics(q, qd, qdd, g), qdd)])
+
+    def user_inertia(self, state: LoopState) -> np.ndarray:
+        """Bᵀ M_E B (N, n_u, n_u) along a loop state: what the device's inertia adds to the user's mass matrix."""
+        return np.array([B.T @ np.asarray(self._mass(q_v)) @ B for B, q_v in zip(state.B, state.q_v)])
+
+    # --- the task's channels --------------------------------------------------------------------------------
+    def state(self, q, qd, qdd) -> LoopState:
+        """The loop closed along samples (N, n_u) given in time order (each frame warm-starts the next)."""
+        return self.loop.kinematics(q, qd, qdd)
+
+    def channels(self, sample: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The device's channels at a task sample (TaskData.at's dict, any time order), cached for the last times."""
+        key = np.asarray(sample["time"]).tobytes()
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        order = np.argsort(sample["time"], kind="stable")
+        state = self.state(*(np.asarray(sample[k])[order] for k in ("q", "qd", "qdd")))
+        gravity = np.asarray(sample["gravity"])[order]
+        forces = self.loop.device_forces(state, gravity, springs=self.springs)
+        S = self.sdev.motor_selection
+        transmission = np.einsum("kvu,vm->kum", state.B, S).transpose(0, 2, 1).reshape(len(order), -1)
+        inertia = self.user_inertia(state)
+        rest = forces["required"] - np.einsum("kij,kj->ki", inertia, np.asarray(sample["qdd"])[order])
+        values = {REQUIRED_CHANNEL: rest, INERTIA_CHANNEL: inertia.transpose(0, 2, 1).reshape(len(order), -1),
+                  SPRINGS_CHANNEL: forces["applied"], TRANSMISSION_CHANNEL: transmission, VELOCITY_CHANNEL: state.qd_v}
+        inverse = np.argsort(order, kind="stable")
+        out = {k: v[inverse] for k, v in values.items()}
+        self._cache = (key, out)
+        return out
+
+    def task_data(self, data: TaskData) -> "WithDevice":
+        return WithDevice(data, self)
+
+    # --- the OCP part ---------------------------------------------------------------------------------------
+    def part(self, name: str = "exoskeleton", motor_weight: str = "p_A") -> Part:
+        """The device on the user's coordinates, for a problem whose task data is `task_data(...)`: the motor torques
+        Q_A (controls within ± each stall torque) through Bᵀ S, the device's inertia and weight Bᵀ ID_e and its springs'
+        Bᵀ Q_springs as data, the torque-speed lines at the prescribed motor speeds and p_A ∫ |Q_A|²."""
+        motors, n_u = self.motors, self.sdev.n_u
+        n_m = len(motors.specs)
+
+        def applied(pt):
+            springs = pt.data(SPRINGS_CHANNEL)
+            if not n_m:
+                return springs
+            return ca.reshape(pt.data(TRANSMISSION_CHANNEL), n_u, n_m) @ pt["Q_A"] + springs
+
+        def required(pt):
+            return ca.reshape(pt.data(INERTIA_CHANNEL), n_u, n_u) @ pt["qdd"] + pt.data(REQUIRED_CHANNEL)
+
+        dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, required),
+                    Dynamics(f"{name}_motors_springs", APPLIED, applied))
+        return Part(name, controls=motors.controls(), terms=motors.terms(motor_weight), dynamics=dynamics,
+                    constraints=motors.constraints(lambda pt: pt.data(VELOCITY_CHANNEL)),
+                    responses=(self.motors.responses,))
+
+    # --- what a solution gives ------------------------------------------------------------------------------
+    def solved_state(self, sol) -> LoopState:
+        """The loop closed again on the solved motion, at the collocation points (time order)."""
+        traj = sol.trajectory
+        return self.state(traj.points["q"].T, traj.points["qd"].T, traj.points["qdd"].T)
+
+    def prescription_error(self, sol, state: LoopState | None = None) -> dict:
+        """How far the solved motion left the prescription: the largest difference, over the collocation points, of the
+        device's load on the user Bᵀ ID_e (N·m, and over its RMS, %) and of the motors' transmission Bᵀ S (per unit
+        motor torque), between the loop closed on the solved motion and what the OCP used (the prescribed channels,
+        the inertia times the solved accelerations)."""
+        state = state or self.solved_state(sol)
+        sample = sol.ocp.sample
+        prescribed = self.channels(sample)
+        gravity = np.asarray(sample["gravity"])
+        forces = self.loop.device_forces(state, gravity, springs=self.springs)
+        n = len(state.B)
+        inertia = prescribed[INERTIA_CHANNEL].reshape(n, self.sdev.n_u, self.sdev.n_u).transpose(0, 2, 1)
+        used = np.einsum("kij,kj->ki", inertia, sol.trajectory.points["qdd"].T) + prescribed[REQUIRED_CHANNEL]
+        load = forces["required"] - used
+        rms = float(np.sqrt(np.mean(forces["required"] ** 2)))
+        S = self.sdev.motor_selection
+        transmission = np.einsum("kvu,vm->kum", state.B, S).transpose(0, 2, 1).reshape(len(state.B), -1)
+        return {"device_load_error_max_nm": float(np.abs(load).max()),
+                "device_load_error_max_pct": float(100 * np.abs(load).max() / rms) if rms > 0 else 0.0,
+                "transmission_error_max": float(np.abs(transmission - prescribed[TRANSMISSION_CHANNEL]).max())}
+
+
+class WithDevice:
+    """A task's data with a prescribed device's channels added to every sample (what the OCP's parts read)."""
+
+    def __init__(self, data: TaskData, device: PrescribedDevice):
+        self.data, self.device = data, device
+
+    def __getattr__(self, name):
+        return getattr(self.data, name)
+
+    def at(self, t: np.ndarray) -> dict[str, np.ndarray]:
+        sample = self.data.at(t)
+        return {**sample, **self.device.channels(sample)}
