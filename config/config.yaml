@@ -243,7 +243,7 @@ exo:
     frames_per_task: 3
   users: {}
   validation:
-    enabled: false
+    enabled: true
     tasks: []
     costs: [cr, fo, wen]
     motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,

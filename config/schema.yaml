@@ -1364,9 +1364,9 @@ properties:
         default: {}
         properties:
           enabled:
-            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. Off by default; run `snakemake exo_validation` or set it true (benchmarks/exo_validation.py gives what one solve costs).
+            description: Put the validation in the default target (with the exo stage, exo.enabled) when forces.enabled and forces.variants holds amm-<cost> of every one of `costs`. On by default (its solves cost about the arm's with device_kinematics prescribed; benchmarks/exo_validation.py); `snakemake exo_validation` runs it alone.
             type: boolean
-            default: false
+            default: true
           tasks:
             description: "The tasks validated ([] - exo.tasks). A task recorded on another subject than exo.tasks' is validated with the device refitted to its subject: the customisation over that subject's tasks of this list, in results/exo/<study>/users/<subject>/ (exo.users gives what differs for it)."
             type: array
