@@ -9,9 +9,10 @@ rows carry more than the table: constraints, every repeat's solve time and statu
 call, the weights.
 
     .venv/bin/python benchmarks/ocp_speed.py [--tasks efe] [--models aom amm] [--costs cr fo wen]
-                                             [--initial-forces floor elbow_sharing] [--intervals 50]
+                                             [--initial-forces floor elbow_sharing] [--ipopt JSON] [--intervals 50]
                                              [--repeat 5] [--cold-cache] [--json PATH]
 
+--ipopt sets IPOPT options over the config's (ocp.ipopt), the way a lever is measured before it becomes a default.
 --cold-cache compiles the point functions into a fresh cache (the first build on a machine); by default the
 shared cache (~/.cache/exomuscle or $EXOMUSCLE_CACHE) is used, as a pipeline job would.
 """
@@ -23,6 +24,7 @@ os.environ["OMP_NUM_THREADS"] = "1"  # before numpy/casadi load their BLAS
 os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 import argparse  # noqa: E402
+import json  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
@@ -57,10 +59,12 @@ def variants(models: list[str], costs: list[str]) -> list[tuple[str, str]]:
     return out
 
 
-def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat: int, guess: str) -> dict:
+def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat: int, guess: str,
+        ipopt: dict | None = None) -> dict:
     variant = "aom" if model == "aom" else f"{model}-{cost}"
     solver_cfg = {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
     solver_cfg["n_intervals"], solver_cfg["initial_forces"] = n_intervals, guess
+    solver_cfg["ipopt"] = {**solver_cfg["ipopt"], **(ipopt or {})}
     ocp = build(study_inputs(config, task), variant, solver_cfg, config["muscles"], config["recordings"]["lab_up_axis"],
                 config["dynamics"]["gravity_m_s2"])
     w = config["ocp"]["study_weights"][variant]
@@ -75,7 +79,7 @@ def run(config: dict, task: str, model: str, cost: str, n_intervals: int, repeat
             "solve_s": solve_s, "s_per_iteration": solve_s / max(sols[-1].iterations, 1),
             "status": sols[-1].status, "statuses": sorted({s.status for s in sols}), "solve_s_all": walls,
             "hessian_ms_per_call": 1e3 * calls["hess_l"], "jacobian_ms_per_call": 1e3 * calls["jac_g"],
-            "repeat": repeat, "weights": w}
+            "repeat": repeat, "weights": w, "ipopt": ipopt or {}}
 
 
 def print_row(row: dict) -> None:
@@ -91,6 +95,8 @@ def main() -> None:
     parser.add_argument("--costs", nargs="+", default=["cr", "fo", "wen"], choices=["cr", "fo", "wen"])
     parser.add_argument("--initial-forces", nargs="+", choices=["floor", "elbow_sharing"], default=None,
                         help="the forces' initial guesses to solve from (ocp.initial_forces; default the config's)")
+    parser.add_argument("--ipopt", type=json.loads, default={}, metavar="JSON",
+                        help="IPOPT options over the config's ocp.ipopt, e.g. '{\"mu_oracle\": \"loqo\"}'")
     parser.add_argument("--intervals", type=int, default=50)
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
@@ -110,7 +116,7 @@ def main() -> None:
         for task in args.tasks:
             for model, cost in variants(args.models, args.costs):
                 for guess in args.initial_forces or [config["ocp"]["initial_forces"]]:
-                    rows.append(run(config, task, model, cost, args.intervals, args.repeat, guess))
+                    rows.append(run(config, task, model, cost, args.intervals, args.repeat, guess, args.ipopt))
                     print_row(rows[-1])
     record.write(args.json, "ocp_speed", rows)
 

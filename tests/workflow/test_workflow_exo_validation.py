@@ -40,6 +40,8 @@ def test_the_artifacts(run):
     assert 0 <= row["c_pct"] < 100
     assert row["c_pct"] == pytest.approx(100 * row["rms_qm_elbow_with_nm"] / row["rms_qm_elbow_without_nm"])
     assert row["spurious_torque_rms_nm"] < 1e-6  # an aligned device
+    # the default rigid braces: the device's kinematics prescribed by the task, checked on the solved motion
+    assert row["device_kinematics"] == "prescribed" and row["device_load_error_max_pct"] < 5.0
     assert {f"rrms_fm_{m}_with_pct" for m in MUSCLES} <= set(table.columns)
     motors = pd.read_csv(solve / "motors.csv")
     controls = pd.read_csv(solve / "controls.csv")
