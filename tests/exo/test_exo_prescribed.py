@@ -1,9 +1,9 @@
-"""The device with its kinematics prescribed by the task (exo.device.prescribed): its channels against the loop solved
+"""The device with its kinematics prescribed by the task (exo.device.prescribed): its channels against the loop closed
 along the task (exo.device.loop), the inertia against the load's own change with the accelerations, and one solve
 against the coupled formulation (exo.device.part) on the same problem."""
 import numpy as np
 import pytest
-from exo_fixtures import GRAVITY, study  # noqa: F401  (fixture)
+from exo_fixtures import study  # noqa: F401  (fixture)
 from exomuscle.exo.device.prescribed import (
     INERTIA_CHANNEL,
     REQUIRED_CHANNEL,
@@ -15,38 +15,43 @@ from exomuscle.exo.device.prescribed import (
 WEIGHTS = {"p_T": 7.3e3, "p_Q": 1.5e-5, "p_Mu": 8.9e-9, "p_A": 1e-6}  # the study's Cr weights, a small motor term
 
 
-def loaded(sample):
-    """The sample under gravity along the thorax's −y, so the device's weight is in the load."""
-    return {**sample, "gravity": np.tile(GRAVITY, (len(sample["time"]), 1))}
-
-
-def test_the_channels_are_the_loop_solved_along_the_task_in_any_time_order(study, efe_data, rng):
+def test_the_channels_are_the_loop_closed_along_the_task_in_any_time_order(study, efe_data, rng):
+    """At the task's own frames the channels are the loop closed there (exo.device.loop); between frames they are its
+    cubic interpolation, as the motion's own channels are; the sample's time order does not matter."""
     device, sdev, loop = study
-    t = np.linspace(efe_data.time[0], efe_data.time[-1], 9)
+    data = PrescribedDevice(sdev).task_data(efe_data)
+    frames = np.arange(3, len(efe_data.time) - 3, 7)
+    t = np.sort(np.concatenate([efe_data.time[frames], 0.5 * (efe_data.time[frames] + efe_data.time[frames + 1])]))
+    on_frames = np.isin(t, efe_data.time[frames])
     shuffled = rng.permutation(t.size)
-    channels = PrescribedDevice(sdev).channels(loaded(efe_data.at(t[shuffled])))
-    sample = loaded(efe_data.at(t))
-    state = loop.kinematics(sample["q"], sample["qd"], sample["qdd"])
-    forces = loop.device_forces(state, sample["gravity"])
-    n_u = sdev.n_u
+    sample = data.at(t[shuffled])
     back = np.argsort(shuffled)
-    inertia = channels[INERTIA_CHANNEL][back].reshape(-1, n_u, n_u).transpose(0, 2, 1)
-    load = np.einsum("kij,kj->ki", inertia, sample["qdd"]) + channels[REQUIRED_CHANNEL][back]
-    np.testing.assert_allclose(load, forces["required"], atol=1e-10 * np.abs(forces["required"]).max())
-    assert np.abs(forces["required"]).max() > 0.1  # the device's weight is carried
-    np.testing.assert_allclose(channels[SPRINGS_CHANNEL][back], forces["applied"], atol=1e-12)
-    transmission = channels[TRANSMISSION_CHANNEL][back].reshape(len(t), len(device.motors), n_u).transpose(0, 2, 1)
-    np.testing.assert_allclose(transmission, np.einsum("kvu,vm->kum", state.B, sdev.motor_selection), atol=1e-12)
+    exact = efe_data.at(t)
+    state = loop.kinematics(exact["q"], exact["qd"], exact["qdd"])  # in time order: Newton follows the device
+    forces = loop.device_forces(state, exact["gravity"])
+    n_u = sdev.n_u
+    inertia = sample[INERTIA_CHANNEL][back].reshape(-1, n_u, n_u).transpose(0, 2, 1)
+    load = np.einsum("kij,kj->ki", inertia, exact["qdd"]) + sample[REQUIRED_CHANNEL][back]
+    transmission = sample[TRANSMISSION_CHANNEL][back].reshape(len(t), len(device.motors), n_u).transpose(0, 2, 1)
+    scale = np.abs(forces["required"]).max()
+    assert scale > 0.1  # the device's weight is carried
+    assert on_frames.sum() == len(frames)
+    np.testing.assert_allclose(load[on_frames], forces["required"][on_frames], atol=1e-9 * scale)
+    np.testing.assert_allclose(transmission[on_frames],
+                               np.einsum("kvu,vm->kum", state.B, sdev.motor_selection)[on_frames], atol=1e-12)
+    np.testing.assert_allclose(load, forces["required"], atol=1e-6 * scale)  # between frames: the interpolation
+    np.testing.assert_allclose(sample[SPRINGS_CHANNEL][back], forces["applied"], atol=1e-6 * max(1.0, scale))
     for M in inertia:  # Bᵀ M_E B: symmetric, positive semi-definite
         np.testing.assert_allclose(M, M.T, atol=1e-12)
-        assert np.linalg.eigvalsh(M).min() > -1e-12
+        eigenvalues = np.linalg.eigvalsh(M)
+        assert eigenvalues.min() > -1e-10 * eigenvalues.max()
 
 
 def test_the_inertia_is_how_the_load_changes_with_the_accelerations(study, efe_data):
     """Bᵀ ID_e is affine in q̈_u at a fixed (q_u, q̇_u): its change for a unit acceleration of one coordinate is that
     column of the inertia, exactly."""
     _, sdev, loop = study
-    sample = loaded(efe_data.at(np.array([1.0])))
+    sample = efe_data.at(np.array([1.0]))
     prescribed = PrescribedDevice(sdev)
     inertia = prescribed.user_inertia(loop.kinematics(sample["q"], sample["qd"], sample["qdd"]))[0]
 

@@ -6,7 +6,7 @@ Why: in the coupled formulation (exo.device.part) every collocation point carrie
 rates and the loop's multipliers as variables, and IPOPT evaluates the Hessian of the loop's second time derivative
 and of the device's inverse dynamics at every point of every iteration: that, not the linear algebra, is what a
 solve with the device costs (`benchmarks/exo_point_functions.py`, `benchmarks/exo_validation.py`). Here Newton
-closes the loop at the task's own samples (exo.device.loop), and the user's equation gains
+closes the loop along the task's own frames (exo.device.loop), and the user's equation gains
     required  Bᵀ ID_e(q_E, q̇_E, q̈_E, g)        applied  Bᵀ S Q_A + Bᵀ Q_springs(q_E)
 with B, ID_e and Q_springs evaluated on the identified motion: data channels of the task, linear in the motor
 torques, so a solve costs about the arm's. ID_e is affine in the device's accelerations, q̈_E = B q̈_u + Ḃ q̇_u, so the
@@ -26,6 +26,7 @@ from collections.abc import Mapping
 
 import casadi as ca
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from exomuscle.exo.device.loop import Loop, LoopState
 from exomuscle.exo.device.motors import MotorSpec
@@ -48,7 +49,6 @@ class PrescribedDevice:
         self.sdev, self.loop = sdev, Loop(sdev)
         self.motors = Motors(sdev, catalogue)
         self.springs = springs if springs is not None else sdev.default_spring_values()
-        self._cache: tuple[bytes, dict] | None = None
         q, qd, qdd, g = (ca.SX.sym(n, k) for n, k in (("q", sdev.n_v), ("qd", sdev.n_v), ("qdd", sdev.n_v), ("g", 3)))
         self._mass = ca.Function("device_mass_matrix", [q], [ca.jacobian(sdev.inverse_dynamics(q, qd, qdd, g), qdd)])
 
@@ -57,29 +57,24 @@ class PrescribedDevice:
         return np.array([B.T @ np.asarray(self._mass(q_v)) @ B for B, q_v in zip(state.B, state.q_v)])
 
     # --- the task's channels --------------------------------------------------------------------------------
-    def state(self, q, qd, qdd) -> LoopState:
+    def state(self, q, qd, qdd, q_v0=None) -> LoopState:
         """The loop closed along samples (N, n_u) given in time order (each frame warm-starts the next)."""
-        return self.loop.kinematics(q, qd, qdd)
+        return self.loop.kinematics(q, qd, qdd, q_v0)
 
-    def channels(self, sample: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """The device's channels at a task sample (TaskData.at's dict, any time order), cached for the last times."""
-        key = np.asarray(sample["time"]).tobytes()
-        if self._cache is not None and self._cache[0] == key:
-            return self._cache[1]
-        order = np.argsort(sample["time"], kind="stable")
-        state = self.state(*(np.asarray(sample[k])[order] for k in ("q", "qd", "qdd")))
-        gravity = np.asarray(sample["gravity"])[order]
+    def channels(self, q, qd, qdd, gravity, q_v0=None) -> tuple[dict[str, np.ndarray], LoopState]:
+        """The device's channels (N, size) along samples in time order, and the loop state they come from."""
+        state = self.state(q, qd, qdd, q_v0)
         forces = self.loop.device_forces(state, gravity, springs=self.springs)
-        S = self.sdev.motor_selection
-        transmission = np.einsum("kvu,vm->kum", state.B, S).transpose(0, 2, 1).reshape(len(order), -1)
         inertia = self.user_inertia(state)
-        rest = forces["required"] - np.einsum("kij,kj->ki", inertia, np.asarray(sample["qdd"])[order])
-        values = {REQUIRED_CHANNEL: rest, INERTIA_CHANNEL: inertia.transpose(0, 2, 1).reshape(len(order), -1),
-                  SPRINGS_CHANNEL: forces["applied"], TRANSMISSION_CHANNEL: transmission, VELOCITY_CHANNEL: state.qd_v}
-        inverse = np.argsort(order, kind="stable")
-        out = {k: v[inverse] for k, v in values.items()}
-        self._cache = (key, out)
-        return out
+        values = {REQUIRED_CHANNEL: forces["required"] - np.einsum("kij,kj->ki", inertia, qdd),
+                  INERTIA_CHANNEL: inertia.transpose(0, 2, 1).reshape(len(q), -1),
+                  SPRINGS_CHANNEL: forces["applied"], TRANSMISSION_CHANNEL: self.transmission(state),
+                  VELOCITY_CHANNEL: state.qd_v}
+        return values, state
+
+    def transmission(self, state: LoopState) -> np.ndarray:
+        """Bᵀ S (N, n_u × n_motors, column-major) along a loop state."""
+        return np.einsum("kvu,vm->kum", state.B, self.sdev.motor_selection).transpose(0, 2, 1).reshape(len(state.B), -1)
 
     def task_data(self, data: TaskData) -> "WithDevice":
         return WithDevice(data, self)
@@ -109,9 +104,11 @@ class PrescribedDevice:
 
     # --- what a solution gives ------------------------------------------------------------------------------
     def solved_state(self, sol) -> LoopState:
-        """The loop closed again on the solved motion, at the collocation points (time order)."""
+        """The loop closed again on the solved motion, at the collocation points (time order), started from the
+        prescribed device's configuration at the first point."""
         traj = sol.trajectory
-        return self.state(traj.points["q"].T, traj.points["qd"].T, traj.points["qdd"].T)
+        start = sol.ocp.data.device_coordinates(sol.ocp.grid.t_points[:1])[0]
+        return self.state(traj.points["q"].T, traj.points["qd"].T, traj.points["qdd"].T, start)
 
     def prescription_error(self, sol, state: LoopState | None = None) -> dict:
         """How far the solved motion left the prescription: the largest difference, over the collocation points, of the
@@ -119,31 +116,39 @@ class PrescribedDevice:
         motor torque), between the loop closed on the solved motion and what the OCP used (the prescribed channels,
         the inertia times the solved accelerations)."""
         state = state or self.solved_state(sol)
-        sample = sol.ocp.sample
-        prescribed = self.channels(sample)
-        gravity = np.asarray(sample["gravity"])
-        forces = self.loop.device_forces(state, gravity, springs=self.springs)
+        used_channels = sol.ocp.sample  # the task data at the collocation points, the channels included
+        forces = self.loop.device_forces(state, np.asarray(used_channels["gravity"]), springs=self.springs)
         n = len(state.B)
-        inertia = prescribed[INERTIA_CHANNEL].reshape(n, self.sdev.n_u, self.sdev.n_u).transpose(0, 2, 1)
-        used = np.einsum("kij,kj->ki", inertia, sol.trajectory.points["qdd"].T) + prescribed[REQUIRED_CHANNEL]
+        inertia = used_channels[INERTIA_CHANNEL].reshape(n, self.sdev.n_u, self.sdev.n_u).transpose(0, 2, 1)
+        used = np.einsum("kij,kj->ki", inertia, sol.trajectory.points["qdd"].T) + used_channels[REQUIRED_CHANNEL]
         load = forces["required"] - used
         rms = float(np.sqrt(np.mean(forces["required"] ** 2)))
-        S = self.sdev.motor_selection
-        transmission = np.einsum("kvu,vm->kum", state.B, S).transpose(0, 2, 1).reshape(len(state.B), -1)
         return {"device_load_error_max_nm": float(np.abs(load).max()),
                 "device_load_error_max_pct": float(100 * np.abs(load).max() / rms) if rms > 0 else 0.0,
-                "transmission_error_max": float(np.abs(transmission - prescribed[TRANSMISSION_CHANNEL]).max())}
+                "transmission_error_max": float(np.abs(self.transmission(state)
+                                                       - used_channels[TRANSMISSION_CHANNEL]).max())}
 
 
 class WithDevice:
-    """A task's data with a prescribed device's channels added to every sample (what the OCP's parts read)."""
+    """A task's data with a prescribed device's channels added to every sample (what the OCP's parts read).
+
+    The loop is closed once along the task's own frames, where Newton follows the device frame to frame as the
+    customisation's assembly check does, and the channels are interpolated like the motion itself (cubic splines in
+    time). Closing it at the OCP's sparser samples instead would let Newton jump between the loop's branches across
+    the wide gaps between a coarse grid's nodes."""
 
     def __init__(self, data: TaskData, device: PrescribedDevice):
         self.data, self.device = data, device
+        values, state = device.channels(data.q, data.qd, data.qdd, data.gravity)
+        self._splines = {k: CubicSpline(data.time, v, axis=0) for k, v in values.items()}
+        self._coordinates = CubicSpline(data.time, state.q_v, axis=0)
 
     def __getattr__(self, name):
         return getattr(self.data, name)
 
     def at(self, t: np.ndarray) -> dict[str, np.ndarray]:
-        sample = self.data.at(t)
-        return {**sample, **self.device.channels(sample)}
+        return {**self.data.at(t), **{k: f(t) for k, f in self._splines.items()}}
+
+    def device_coordinates(self, t: np.ndarray) -> np.ndarray:
+        """q_E (N, n_v) of the prescribed device at times t."""
+        return self._coordinates(t)
