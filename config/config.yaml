@@ -238,6 +238,8 @@ exo:
     smoothing_m: 1.0e-5
     continuity_joints: [girdle_yaw_1, girdle_yaw_2, girdle_yaw_3]
     continuity_max_step_rad: 0.5
+    brace_error_max_m: 0.0057
+    refinement_rounds: 3
     ipopt: {tol: 1.0e-8, max_iter: 3000}
   figure:
     frames_per_task: 3

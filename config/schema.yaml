@@ -1323,6 +1323,16 @@ properties:
             type: number
             minimum: 0
             default: 0.5
+          brace_error_max_m:
+            description: "The largest position error of any brace (m) the penalised closure of Eq. 5.1 may keep on any frame of any task (loop_closure.csv); default the study's worst brace error, 5.70 mm (chapter 5.1). Frames above it between the NLP's frames join the NLP (refinement_rounds)."
+            type: number
+            exclusiveMinimum: 0
+            default: 0.0057
+          refinement_rounds:
+            description: "How many times the worst frame of each stretch of frames above brace_error_max_m joins the NLP, which is then solved again from its optimum (0: the evenly spread frames only). Frames still above it are logged and flagged in customisation.json (frames_over_cap)."
+            type: integer
+            minimum: 0
+            default: 3
           ipopt:
             description: IPOPT options over the customisation's defaults (tol 1e-8, mumps_scaling 0)
             additionalProperties: true

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from exomuscle.exo.customisation.problem import Customisation, CustomisationSettings, cut_errors
 from exomuscle.exo.customisation.proximity import BodyVolumes
-from exomuscle.exo.customisation.stage import customised_dimensions, subsample
+from exomuscle.exo.customisation.stage import customised_dimensions, penalised_check, subsample, worst_of_runs
 from exomuscle.exo.device.architecture import parametric_device, study_device
 from exomuscle.exo.device.assembly import check_assembly
 from exomuscle.exo.device.dimensions import DIMENSIONS, dimension_values, initial_dimensions
@@ -100,6 +100,38 @@ def test_the_customised_device_closes_along_every_task_in_range_and_clear(custom
         ev = custom.evaluate(frames, report.q_v, result["l"])
         assert ev["gaps"].min() > -1e-6, (task, custom.gap_labels[int(np.argmin(ev["gaps"].min(axis=0)))])
         assert np.abs(ev["d"][:, 5:7]).max() < 1e-9  # the shoulder axes through GH on the exact closure
+
+
+def test_the_frame_check_refines_the_exact_closure_on_every_frame_of_a_task(customised, model, sym):
+    """The penalised closure of every fifth frame of ZC at the customised dimensions, each frame bounded by the
+    previous one's yaw joints: a local refinement of Newton's exact closure, so wherever the exact closure meets
+    the frame's constraints (yaw stretch within its fraction) its objective is no worse than the exact closure's,
+    the brace stays within micrometres, and the yaw chain keeps the NLP's continuity bound (unbounded, IPOPT
+    could leave a nearly straight chain for its other branch, the brace millimetres open)."""
+    custom, result, dims0, tasks, _ = customised
+    s = custom.settings
+    device = study_device(model, customised_dimensions(dims0, result["l"]), inertia={})
+    q = tasks["zc"][::5]
+    check = penalised_check(custom, custom.frame_solver(), Loop(SymbolicDevice(device, sym)), q, result["l"])
+    assert set(check["statuses"]) == {"Solve_Succeeded"}
+    exact = custom.evaluate(q, check["report"].q_v, result["l"])
+    objective = {k: s.p_loop * ev["L_c"] + s.p_dist * ev["D"] for k, ev in (("exact", exact),
+                                                                            ("penalised", check["terms"]))}
+    admissible = (exact["stretch"] <= s.yaw_reach_fraction) & (exact["gaps"].min(axis=1) >= 0)
+    assert admissible.sum() > len(q) // 2
+    assert (objective["penalised"][admissible] <= objective["exact"][admissible] + 1e-9).all()
+    assert check["worst"][admissible].max() < 1e-4
+    assert check["worst"].max() < 5.70e-3
+    rows = custom.continuity_rows
+    assert np.abs(np.diff(check["q_v"][:, rows], axis=0)).max() <= s.continuity_max_step + 1e-9
+
+
+def test_the_refinement_adds_the_worst_unsampled_frame_of_each_stretch_over_the_cap():
+    error = np.array([0.0, 7.0, 9.0, 8.0, 0.0, 0.0, 6.0, 0.0, 9.5, 9.9, 0.0])
+    assert worst_of_runs(error, 5.7, picked=np.array([0, 5])).tolist() == [2, 6, 9]
+    assert worst_of_runs(error, 5.7, picked=np.array([2, 9])).tolist() == [3, 6, 8]
+    assert worst_of_runs(error, 5.7, picked=np.array([6])).tolist() == [2, 9]  # a run all picked adds nothing
+    assert worst_of_runs(np.zeros(4), 5.7, picked=np.array([0])).size == 0
 
 
 def test_continuity_bounds_the_yaw_joints_step_between_a_tasks_frames(model, sym):

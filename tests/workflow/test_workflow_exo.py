@@ -1,5 +1,6 @@
 """The exoskeleton stage end to end on a tiny config (snakemake exo): the customisation over a few frames of ES,
 its tables and figure, and its partial reruns (an exo setting reruns exo jobs only, the figure's its own)."""
+import json
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,9 @@ def test_the_artifacts(run):
     closure = pd.read_csv(out / "loop_closure.csv")
     assert set(closure["brace"]) == {"upper_arm_brace", "forearm_brace", "four_bar"}
     assert closure["in_customisation"].sum() == 3 * 3  # three frames, three cuts
-    assert closure["error_mm"].max() < 5.70  # below the study's worst
+    assert closure["error_mm"].max() < 5.70  # below the study's worst, on every frame
+    record = json.loads((out / "customisation.json").read_text())
+    assert record["frames_over_cap"] == 0 and record["rounds"][-1]["brace_error_max_mm"] < 5.70
     assembly = pd.read_csv(out / "assembly.csv").set_index("dimensions")
     assert assembly.loc["customised", "max_residual"] < 1e-9
     assert assembly.loc["customised", "frames_not_closed"] == 0

@@ -55,6 +55,8 @@ class CustomisationSettings:
     smoothing: float = 1.0e-5  # m, the ε of the distances' smooth norms
     continuity_joints: tuple[str, ...] = ("girdle_yaw_1", "girdle_yaw_2", "girdle_yaw_3")
     continuity_max_step: float = 0.5  # rad between consecutive frames of one task
+    brace_error_max: float = np.inf  # m: the largest brace error any frame's penalised closure may keep
+    refinement_rounds: int = 0  # times the frames over brace_error_max are added to the NLP and it is solved again
     ipopt: dict = field(default_factory=dict)
 
     def __post_init__(self):
@@ -63,6 +65,10 @@ class CustomisationSettings:
         unknown = set(self.fixed) - set(DIMENSIONS)
         if unknown:
             raise KeyError(f"fixed: unknown dimensions {sorted(unknown)}")
+        if not self.brace_error_max > 0:
+            raise ValueError(f"exo.customisation.brace_error_max_m must be > 0, got {self.brace_error_max}")
+        if self.refinement_rounds < 0:
+            raise ValueError(f"exo.customisation.refinement_rounds must be >= 0, got {self.refinement_rounds}")
 
     @classmethod
     def from_config(cls, cfg: dict) -> "CustomisationSettings":
@@ -86,6 +92,8 @@ class CustomisationSettings:
             out["continuity_joints"] = tuple(out["continuity_joints"])
         if "continuity_max_step_rad" in out:
             out["continuity_max_step"] = float(out.pop("continuity_max_step_rad"))
+        if "brace_error_max_m" in out:
+            out["brace_error_max"] = float(out.pop("brace_error_max_m"))
         if stroke is not None:
             out["gas_spring_length"] = tuple(float(x) for x in stroke)
         vol = dict(vol)
@@ -167,10 +175,12 @@ class Customisation:
         starts = np.concatenate([[0], np.cumsum(segments)[:-1]])
         return [(int(a) + k, int(a) + k + 1) for a, m in zip(starts, segments) for k in range(m - 1)]
 
-    def solve(self, q_u: np.ndarray, q_v0: np.ndarray, l0: np.ndarray, segments: list[int] | None = None) -> dict:
+    def solve(self, q_u: np.ndarray, q_v0: np.ndarray, l0: np.ndarray, segments: list[int] | None = None,
+              l_start: np.ndarray | None = None) -> dict:
         """Eq. 5.1 over frames q_u (N, n_u) from q_v0 (N, n_v) and l0 (the initial dimensions, also the
-        regularisation's centre and the bounds' reference); `segments` splits the frames into tasks for the
-        continuity bounds. Returns l, q_v, the objective's terms, IPOPT's record."""
+        regularisation's centre and the bounds' reference; `l_start` starts l elsewhere, e.g. at an earlier
+        round's optimum); `segments` splits the frames into tasks for the continuity bounds. Returns l, q_v, the
+        objective's terms, IPOPT's record."""
         s = self.settings
         q_u, q_v0 = np.atleast_2d(q_u), np.atleast_2d(q_v0)
         n, nv, nl = q_u.shape[0], self.sdev.n_v, len(self.names)
@@ -197,7 +207,8 @@ class Customisation:
         lbx = np.concatenate([lbl, np.tile(self.lower, n)])
         ubx = np.concatenate([ubl, np.tile(self.upper, n)])
         # vec(Qv) stacks the columns of (n_v, N): frame after frame, as q_v0 (N, n_v) row by row
-        x0 = np.concatenate([np.clip(l0, lbl, ubl), np.asarray(q_v0, float).ravel()])
+        start = l0 if l_start is None else np.asarray(l_start, float)
+        x0 = np.concatenate([np.clip(start, lbl, ubl), np.asarray(q_v0, float).ravel()])
         opts = {"ipopt": {**DEFAULT_IPOPT, **s.ipopt}, "print_time": False}
         solver = ca.nlpsol("customisation", "ipopt", {"x": x, "p": ca.vec(Qu), "f": f, "g": g}, opts)
         parts = ca.Function("parts", [x, ca.vec(Qu)], [loop_term, dist_term, reg])
@@ -215,19 +226,31 @@ class Customisation:
 
     def frame_solver(self):
         """One frame's Eq. 5.1 at given dimensions (p = [q_u; l]): the penalised closure on any frame, warm-started
-        from Newton's exact closure; the customisation's problem decouples into these once l_E is fixed."""
+        from Newton's exact closure, with the NLP's per-frame constraints (gaps, parallel cranks, spring stroke,
+        yaw stretch) and its continuity bound to the previous frame of the task (`previous`, the frame checked before
+        it; None for a task's first). The customisation's problem decouples into these once l_E is fixed. Without
+        the continuity bound IPOPT can leave the exact closure, where the yaw chain is nearly straight, for the
+        chain's other branch: a worse local optimum, the brace opened by millimetres (the jump the NLP's bound
+        forbids between its own frames)."""
         s = self.settings
         q_v = ca.SX.sym("q_v", self.sdev.n_v)
         p = ca.vertcat(self.user.q, self.l)
-        L_c, D, _, _, gaps, parallel, spring, _ = self.terms(self.user.q, q_v, self.l)
-        g = ca.vertcat(gaps, parallel, spring)
+        L_c, D, _, _, gaps, parallel, spring, stretch = self.terms(self.user.q, q_v, self.l)
+        g = ca.vertcat(gaps, parallel, spring, stretch)
         solver = ca.nlpsol("frame", "ipopt", {"x": q_v, "p": p, "f": s.p_loop * L_c + s.p_dist * D, "g": g},
                            {"ipopt": {**DEFAULT_IPOPT, **s.ipopt}, "print_time": False})
-        lbg = np.concatenate([np.zeros(self.n_gaps), np.zeros(self.n_parallel), [s.gas_spring_length[0]]])
-        ubg = np.concatenate([np.full(self.n_gaps, np.inf), np.zeros(self.n_parallel), [s.gas_spring_length[1]]])
+        lbg = np.concatenate([np.zeros(self.n_gaps), np.zeros(self.n_parallel), [s.gas_spring_length[0]], [0.0]])
+        ubg = np.concatenate([np.full(self.n_gaps, np.inf), np.zeros(self.n_parallel), [s.gas_spring_length[1]],
+                              [s.yaw_reach_fraction]])
+        rows = self.continuity_rows
 
-        def solve(q_u, l, q_v0):
-            sol = solver(x0=q_v0, p=np.concatenate([q_u, l]), lbx=self.lower, ubx=self.upper, lbg=lbg, ubg=ubg)
+        def solve(q_u, l, q_v0, previous=None):
+            lbx, ubx = self.lower.copy(), self.upper.copy()
+            if previous is not None and rows:
+                lbx[rows] = np.maximum(lbx[rows], previous[rows] - s.continuity_max_step)
+                ubx[rows] = np.minimum(ubx[rows], previous[rows] + s.continuity_max_step)
+            x0 = np.clip(q_v0, lbx, ubx)
+            sol = solver(x0=x0, p=np.concatenate([q_u, l]), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
             return np.asarray(sol["x"]).ravel(), solver.stats()["return_status"]
 
         return solve
