@@ -273,7 +273,7 @@ exo:
     rotational_stiffness_nm_per_rad: [10.6, 2.0, 12.0]
     continuation: [100.0, 10.0]
   sizing:
-    enabled: false
+    enabled: true
     run: [control, a1, a2, a3, a4, a5, a6, a7, s1, s2]
     reference: control
     user_joints: [shoulder_abduction, shoulder_flexion, elbow_flexion, pro_sup]

@@ -1533,9 +1533,9 @@ properties:
         default: {}
         properties:
           enabled:
-            description: Put the sizing in the default target (rule all) with the exo stage. Off by default - ten trials, each one NLP over ES, ZC and AR with the device (run `snakemake exo_sizing`).
+            description: "Put the sizing in the default target (rule all) with the exo stage: sizing.csv, sizing_tasks.csv, the figure sizing.png and Table 5.1's rows in the reproduction summary. Off, it runs on demand (`snakemake exo_sizing`)."
             type: boolean
-            default: false
+            default: true
           run:
             description: The trials to solve, by name (each a key of `trials`, with the bases it derives from).
             type: array

@@ -146,3 +146,21 @@ def test_the_moco_verdict_names_each_muscle_beyond_the_criterion():
     table.loc[0, "value"] = 1.9
     assert "every muscle within 2 % of F_max (RMS) of Moco's, the largest BIClong 1.90 %" in moco_lines(table)[0]
     assert moco_lines(None) == []
+
+
+def test_table_5_1_takes_the_last_trial_of_the_sizing_by_selection(tmp_path):
+    """Three trials, S2 the motors' selection (a sizing.csv of exomuscle.exo.sizing.stage): its success and its
+    smallest user-joint reduction beside the study's S2 (succeeded, every joint lowered by at least 97.8 %); with no
+    selection trial, the last trial run."""
+    path = tmp_path / "sizing.csv"
+    pd.DataFrame({"trial": ["control", "s2", "a7"], "select": ["", "motors", ""], "success": [False, True, False],
+                  "min_reduction_pct": [0.0, 98.5, -20.0]}).to_csv(path, index=False)
+    success, reduction = collect.exo_sizing(str(path))
+    assert (success.item, success.case, success.quantity, success.ours) == ("Table 5.1", "s2", "success", 1.0)
+    assert success.agrees()
+    assert (reduction.study_value, reduction.ours) == (97.8, 98.5) and reduction.agrees()
+    pd.DataFrame({"trial": ["control", "a7"], "select": ["", ""], "success": [False, False],
+                  "min_reduction_pct": [0.0, -20.0]}).to_csv(path, index=False)
+    success, reduction = collect.exo_sizing(str(path))
+    assert (success.case, success.ours, success.agrees()) == ("a7", 0.0, False)
+    assert reduction.agrees() is False

@@ -459,6 +459,8 @@ def summary_sources():
         s["moco"] = moco_outputs()[0]
     if exo_in_all():
         s["exo_fit"] = f"{EXO_DIR}/loop_closure.csv"
+        if SIZING["enabled"]:
+            s["exo_sizing"] = f"{EXO_DIR}/sizing.csv"
     if exo_validation_in_all():
         s["exo_validation"] = f"{EXO_DIR}/validation.csv"
     return s
@@ -480,6 +482,8 @@ def summary_figures():
                    "tasks_wrist_path")]
     if exo_in_all():
         f.append((5, f"{EXO_DIR}/device_on_arm.png", "Figure 5.4", "exo_device_on_arm"))
+        if SIZING["enabled"]:
+            f.append((5, f"{FIG}/exo/sizing.png", "Table 5.1", "exo_sizing"))
     if exo_validation_in_all():
         f += [(5, f"{EXO_USERS_DIR}/{s}/device_on_arm.png", "Figure 5.4", "exo_device_on_arm") for s in exo_users()]
         f += [(5, f"{FIG}/exo/validation_{t}.png", VALIDATION_FIGURES.get(t, ""), "exo_validation")

@@ -71,7 +71,7 @@ SIZING_DIR = f"{EXO_DIR}/sizing"
 
 def sizing_outputs():
     """The dynamic sizing's table, in rule all with the exo stage when exo.sizing.enabled."""
-    return [f"{EXO_DIR}/sizing.csv", f"{EXO_DIR}/sizing_tasks.csv"] if SIZING["enabled"] else []
+    return [f"{EXO_DIR}/sizing.csv", f"{EXO_DIR}/sizing_tasks.csv", f"{FIG}/exo/sizing.png"] if SIZING["enabled"] else []
 
 
 def sizing_chain(trial):

@@ -38,6 +38,7 @@ rule exo_sizing:
     output:
         sizing=f"{EXO_DIR}/sizing.csv",
         tasks=f"{EXO_DIR}/sizing_tasks.csv",
+        figure=f"{FIG}/exo/sizing.png",
     params:
         reference=SIZING["reference"],
         user_joints=SIZING["user_joints"],

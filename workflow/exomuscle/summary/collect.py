@@ -147,6 +147,22 @@ def exo_fit(loop_closure_csv: str) -> list[Comparison]:
                        "mm", "5.70", float(worst[brace]))]
 
 
+STUDY_SIZING_MIN_REDUCTION_PCT = "97.8"  # chapter 5.1.4.2: every user joint's torque lowered by at least this
+
+
+def exo_sizing(sizing_csv: str) -> list[Comparison]:
+    """Table 5.1: the last trial of the sizing by selection (the study's S2), whether it meets the three conditions
+    of success (1 yes, 0 no: the study's S2 did) and the smallest reduction of a user joint's RMS torque over the
+    tasks (the study's 97.8 %)."""
+    t = pd.read_csv(sizing_csv)
+    selected = t[t["select"] == "motors"]
+    last = (selected if len(selected) else t).iloc[-1]
+    what = "the sizing by selection's last trial against the Control"
+    return [Comparison(5, "Table 5.1", what, str(last["trial"]), "success", "", "1", float(bool(last["success"]))),
+            Comparison(5, "Table 5.1", what, str(last["trial"]), "min_reduction_pct", "%",
+                       STUDY_SIZING_MIN_REDUCTION_PCT, float(last["min_reduction_pct"]))]
+
+
 def exo_validation(validation_csv: str) -> list[Comparison]:
     """Tables 5.2-5.3: the user's elbow torque without and with the device, and the user torque ratio C."""
     out = []

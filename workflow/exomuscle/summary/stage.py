@@ -29,6 +29,7 @@ COLLECTORS = {
     "weights": lambda p, s: collect.weight_selection(p, s["sources"].get("ga_pareto")),
     "tasks": lambda p, s: collect.tasks(p),
     "exo_fit": lambda p, s: collect.exo_fit(p),
+    "exo_sizing": lambda p, s: collect.exo_sizing(p),
     "exo_validation": lambda p, s: collect.exo_validation(p),
 }
 
