@@ -9,6 +9,7 @@ import pytest
 from exo_fixtures import GRAVITY, study  # noqa: F401  (fixture)
 from exomuscle.exo.device.architecture import DIRECT, study_device
 from exomuscle.exo.device.compliant import STIFFNESS, Bushing, CompliantBraces, internal_coupling, rotation_deg
+from exomuscle.exo.device.loop import Loop
 from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.ocp.parts import APPLIED, Point
 from exomuscle.recordings.synthetic import joint_trajectory
@@ -241,3 +242,42 @@ def test_the_rigid_braces_solution_starts_the_compliant_one_at_its_better_optimu
     assert max(t["iterations"] for t in tried) <= 5
     with pytest.raises(ValueError, match="'short'.*not the same layout"):
         best_of(ocp, weights, {"short": {"x": np.zeros(3)}})
+
+
+
+def test_the_spurious_load_of_a_misaligned_elbow_motor_grows_with_its_offset(model, sym):
+    """The study's device, massless, on compliant braces at a pose of ES, its elbow motor pushing 2 N·m: the device
+    settles where ½ δᵀ K δ − τ q_motor is least (its static equilibrium on the bushings). Its elbow axis moved
+    0-20 mm along the humerus (the sweep's direction), the load the braces put on the user's coordinates other than
+    elbow flexion (what the motor should not do) grows with the offset. Aligned it is not zero, as with rigid braces,
+    but a fraction of a per cent of the motor's torque: the deflected braces turn the device a little off the
+    user. The hand-sized case of the sweep's claim."""
+    from exomuscle.exo.device.dimensions import Alignment, AxisOffset
+
+    _, q_task = joint_trajectory(model, "es", 100.0)
+    q = q_task[200]
+    elbow = model.coordinate_index("elbow_flexion")
+    tau = 2.0
+    spurious = {}
+    for e_mm in (0.0, 5.0, 10.0, 20.0):
+        alignment = Alignment({"elbow_flexion": AxisOffset(translation=(0.0, 1e-3 * e_mm, 0.0))})
+        sdev = SymbolicDevice(study_device(model, alignment=alignment, inertia={}), sym)
+        braces = CompliantBraces(sdev, SCHIEBL)
+        motor = [m.name for m in sdev.device.motors].index("elbow_flexion")
+        z = ca.SX.sym("z", len(braces.independent))
+        q_e = braces.full(z)
+        delta = braces.deflection(q, q_e)[0]
+        energy = 0.5 * ca.dot(delta, ca.DM(braces.K) * delta) - tau * ca.dot(ca.DM(sdev.motor_selection[:, motor]), q_e)
+        solver = ca.nlpsol("settle", "ipopt", {"x": z, "f": energy},
+                           {"ipopt": {"print_level": 0, "tol": 1e-12}, "print_time": False})
+        start = Loop(sdev).from_reference(q)[braces.independent]
+        z_eq = np.asarray(solver(x0=start)["x"]).ravel()
+        assert solver.stats()["success"], (e_mm, solver.stats()["return_status"])
+        w, h_u, _ = (np.asarray(x) for x in braces.wrench(q, z_eq))
+        on_user = -h_u.T @ w.ravel()
+        assert on_user[elbow] == pytest.approx(tau, rel=0.15), e_mm  # the motor assists the elbow either way
+        spurious[e_mm] = float(np.linalg.norm(np.delete(on_user, elbow)))
+    print("spurious load on the user (N·m) by elbow axis offset (mm):", spurious)
+    assert spurious[0.0] < 5e-3 * tau
+    assert spurious[0.0] < spurious[5.0] < spurious[10.0] < spurious[20.0]
+    assert spurious[20.0] - spurious[0.0] > 0.1 * spurious[0.0]
