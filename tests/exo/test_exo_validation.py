@@ -16,7 +16,7 @@ from exomuscle.exo.validation.solve import (
     user_torque_ratio_pct,
     with_motors,
 )
-from exomuscle.exo.validation.table import inverse_dynamics_row
+from exomuscle.exo.validation.table import inverse_dynamics_row, pricing_differences
 from exomuscle.ocp.task_data import TaskData
 from exomuscle.recordings.synthetic import joint_trajectory
 from test_exo_loop import FOREARM_LINK, about_elbow
@@ -35,6 +35,19 @@ def test_table_5_2_row_of_hand_computed_series():
     table = pd.DataFrame({"elbow_flexion_without_nm": [2.0, -2.0], "elbow_flexion_with_nm": [2.5, -2.5]})
     row = inverse_dynamics_row(table)
     assert row == pytest.approx({"rms_qh_elbow_without_nm": 2.0, "rms_qh_elbow_with_nm": 2.5, "variation_pct": 25.0})
+
+
+def test_c_compares_like_with_like_and_names_what_differs():
+    """Two solves' stats: the device's p_A and a weight at zero on one side only are no difference; another p_Q,
+    another pricing of the generalised forces or another grid are, each named."""
+    reference = {"weights": {"p_T": 1e3, "p_Q": 1e-2, "p_Mu": 1.0}, "pricing": "study", "cost": "cr",
+                 "generalised_forces": {"elbow_flexion": {"role": "reserve", "beta": 1e3}}, "n_intervals": 50,
+                 "degree": 3, "controls": "collocation", "muscle_variant": "via_points"}
+    device = {**reference, "weights": {**reference["weights"], "p_A": 1e-6, "p_dF": 0.0}}
+    assert pricing_differences(device, reference) == []
+    changed = {**device, "weights": {**device["weights"], "p_Q": 2e-2}, "pricing": "optimal_force",
+               "n_intervals": 40}
+    assert pricing_differences(changed, reference) == ["weights", "pricing", "n_intervals"]
 
 
 def test_inverse_dynamics_with_the_device_adds_its_weight_and_inertia_by_hand():

@@ -29,6 +29,27 @@ def inverse_dynamics_row(table: pd.DataFrame, coordinate: str = ELBOW) -> dict:
             "variation_pct": 100.0 * (with_ - without) / without}
 
 
+#: what must be the same in a solve with the device and its reference for C to compare like with like: the study's
+#: weights (p_A, the motors' own term, exists with the device only), the smoothing constants, the pricing of the
+#: generalised forces, the muscle model and cost, and the grid.
+LIKE_WITH_LIKE = ("weights", "constants", "pricing", "generalised_forces", "cost", "muscle_variant", "n_intervals",
+                  "degree", "controls")
+DEVICE_ONLY_WEIGHTS = ("p_A",)
+
+
+def pricing_differences(with_device: dict, without: dict) -> list[str]:
+    """The LIKE_WITH_LIKE entries in which two solves' stats.json differ (the device's own weights aside)."""
+    out = []
+    for key in LIKE_WITH_LIKE:
+        a, b = with_device.get(key), without.get(key)
+        if key == "weights":
+            a = {k: v for k, v in (a or {}).items() if k not in DEVICE_ONLY_WEIGHTS and v}
+            b = {k: v for k, v in (b or {}).items() if v}
+        if a != b:
+            out.append(key)
+    return out
+
+
 def device_effect(solve: str, reference: str) -> dict:
     """What the device does to the muscles in one (task, cost): a solve's folder with the device against the
     functional-task solve's without it. The validation table and the misalignment sweep both tabulate these."""
@@ -38,6 +59,8 @@ def device_effect(solve: str, reference: str) -> dict:
     m_with, m_without = moments_with["net"], moments_without["net"]
     row = {"status": s["status"], "success": s["success"], "iter": s["iter"], "wall_s": s["wall_s"],
            "reference_status": r["status"], "reference_success": r["success"],
+           # C compares two solves: empty when they share weights, pricing, muscles and grid (LIKE_WITH_LIKE)
+           "differs_from_reference": " ".join(pricing_differences(s, r)),
            "rms_qm_elbow_without_nm": rms(m_without), "rms_qm_elbow_with_nm": rms(m_with),
            "c_pct": user_torque_ratio_pct(m_with, m_without),
            "elbow_motor_torque_rms_nm": s["elbow_motor_torque_rms_nm"],
