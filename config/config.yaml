@@ -254,9 +254,9 @@ exo:
     codegen: true
     device_kinematics: prescribed
   misalignment:
-    enabled: false
+    enabled: true
     tasks: []
-    costs: []
+    costs: [cr]
     groups: [elbow, shoulder]
     grid: lines
     translation_mm: [0, 10, 20]

@@ -1416,9 +1416,9 @@ properties:
         default: {}
         properties:
           enabled:
-            description: Put the sweep in the default target with the validation (exo.validation.enabled). Off by default - every offset costs one solve with the device per task and cost, 2-14 min each on 2 cores.
+            description: "Put the sweep in the default target with the validation (exo.validation.enabled): misalignment.csv, misalignment_vs_thesis.csv, the figure and its rows in the reproduction summary. Each offset costs one solve with the device per task, cost and brace model; with rigid braces and the device's kinematics prescribed (exo.validation.device_kinematics) that is about a validation solve, with compliant braces many times more (benchmarks/exo_validation.py --bushing)."
             type: boolean
-            default: false
+            default: true
           tasks:
             description: The tasks swept, among exo.tasks; empty for all of exo.tasks.
             type: array
@@ -1426,11 +1426,11 @@ properties:
             uniqueItems: true
             default: []
           costs:
-            description: The muscle costs swept; empty for exo.validation.costs. Each needs amm-<cost> in forces.variants (its no-device reference).
+            description: The muscle costs swept; empty for exo.validation.costs. Each needs amm-<cost> in forces.variants (its no-device reference). The default sweeps Crowninshield's alone, the cost the study's chapter 5 discusses first, to keep the sweep within the reproduction's budget.
             type: array
             items: {type: string, enum: [cr, fo, wen]}
             uniqueItems: true
-            default: []
+            default: [cr]
           groups:
             description: The axis groups swept (names of `axes`), in this order.
             type: array

@@ -164,3 +164,17 @@ def test_table_5_1_takes_the_last_trial_of_the_sizing_by_selection(tmp_path):
     success, reduction = collect.exo_sizing(str(path))
     assert (success.case, success.ours, success.agrees()) == ("a7", 0.0, False)
     assert reduction.agrees() is False
+
+
+def test_the_misalignment_rows_put_c_at_the_largest_offset_beside_the_studys_c(tmp_path):
+    """Two lines of a sweep (misalignment_vs_thesis.csv): each row's C at its largest offset beside Table 5.3's C of
+    its task and cost; a task the study did not tabulate gives no row."""
+    path = tmp_path / "misalignment_vs_thesis.csv"
+    pd.DataFrame({"braces": ["rigid", "rigid", "rigid"], "axis": ["elbow", "shoulder", "elbow"],
+                  "line": ["translation", "rotation", "translation"], "unit": ["mm", "deg", "mm"],
+                  "task": ["es", "zc", "efe"], "cost": ["cr", "cr", "cr"], "largest_offset": [20.0, 10.0, 20.0],
+                  "c_at_largest_pct": [7.5, 3.0, 1.0], "thesis_c_pct": [7.0, 14.1, float("nan")]}).to_csv(path,
+                                                                                                     index=False)
+    es, zc = collect.exo_misalignment(str(path))
+    assert (es.case, es.study_value, es.ours, es.agrees()) == ("rigid/elbow/translation/es/cr", 7.0, 7.5, True)
+    assert "20 mm" in es.what and (zc.case, zc.agrees()) == ("rigid/shoulder/rotation/zc/cr", False)

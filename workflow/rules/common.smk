@@ -463,6 +463,8 @@ def summary_sources():
             s["exo_sizing"] = f"{EXO_DIR}/sizing.csv"
     if exo_validation_in_all():
         s["exo_validation"] = f"{EXO_DIR}/validation.csv"
+    if exo_misalignment_in_all():
+        s["exo_misalignment"] = f"{EXO_DIR}/misalignment_vs_thesis.csv"
     return s
 
 

@@ -163,6 +163,17 @@ def exo_sizing(sizing_csv: str) -> list[Comparison]:
                        STUDY_SIZING_MIN_REDUCTION_PCT, float(last["min_reduction_pct"]))]
 
 
+def exo_misalignment(against_thesis_csv: str) -> list[Comparison]:
+    """Beyond the study (its chapter 5 names misalignment as what may keep its C above Li's): along each line of the
+    sweep, C at the largest offset beside the study's C of that task and cost (Table 5.3). Agreement says the swept
+    misalignment accounts for the study's C; the offset that reaches it is in misalignment_vs_thesis.csv."""
+    t = pd.read_csv(against_thesis_csv)
+    return [Comparison(5, "Table 5.3 (misaligned)", f"C at the largest offset of the sweep ({r['largest_offset']:g} "
+                       f"{r['unit']})", f"{r['braces']}/{r['axis']}/{r['line']}/{r['task']}/{r['cost']}",
+                       "c_at_largest_pct", "%", _num(r["thesis_c_pct"]), _num(r["c_at_largest_pct"]))
+            for r in t.to_dict("records") if _num(r["thesis_c_pct"]) is not None]
+
+
 def exo_validation(validation_csv: str) -> list[Comparison]:
     """Tables 5.2-5.3: the user's elbow torque without and with the device, and the user torque ratio C."""
     out = []

@@ -31,6 +31,7 @@ COLLECTORS = {
     "exo_fit": lambda p, s: collect.exo_fit(p),
     "exo_sizing": lambda p, s: collect.exo_sizing(p),
     "exo_validation": lambda p, s: collect.exo_validation(p),
+    "exo_misalignment": lambda p, s: collect.exo_misalignment(p),
 }
 
 
