@@ -28,7 +28,8 @@ def config():
 
 
 @pytest.fixture(scope="module")
-def es_solve(model, sym, config):
+def es_data(model, sym, config):
+    """The default study's ES joint trajectory, filtered, with its inverse dynamics, as the pipeline computes them."""
     from exomuscle.kinematics.dynamics import inverse_dynamics, smooth_kinematics
     from exomuscle.ocp.task_data import TaskData
     from exomuscle.recordings.synthetic import joint_trajectory
@@ -36,10 +37,14 @@ def es_solve(model, sym, config):
     gravity = np.array([0.0, -config["dynamics"]["gravity_m_s2"], 0.0])
     t, q = joint_trajectory(model, "es", 100.0)
     q, qd, qdd = smooth_kinematics(t, q, **config["kinematics"]["filter"])
-    data = TaskData(t, q, qd, qdd, inverse_dynamics(sym, q, qd, qdd, gravity), np.tile(gravity, (t.size, 1)),
+    return TaskData(t, q, qd, qdd, inverse_dynamics(sym, q, qd, qdd, gravity), np.tile(gravity, (t.size, 1)),
                     model.coordinate_names)
+
+
+@pytest.fixture(scope="module")
+def es_solve(model, es_data, config):
     solver = {k: v for k, v in config["ocp"].items() if k not in ("study_weights", "points_per_job")}
-    ocp = prepare_ocp(model, data, solver_settings("amm-cr", solver, config["muscles"]))
+    ocp = prepare_ocp(model, es_data, solver_settings("amm-cr", solver, config["muscles"]))
     return ocp, ocp.solve(DEFAULT_CR_WEIGHTS)
 
 

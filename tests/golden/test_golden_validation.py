@@ -7,10 +7,7 @@ exo.validation's motors and motor weight; the weights are the default study's ra
 Pinned (tests/golden/validation_es.json): the solver's record, the user torque ratio C against the same solve without
 the device, each motor's RMS torque, each brace's RMS force and moment, and the prescription's error.
 """
-import numpy as np
 import pytest
-from exomuscle.core.config import load_config
-from exomuscle.core.resources import REPO_ROOT
 from exomuscle.exo.device.architecture import study_device
 from exomuscle.exo.device.prescribed import PrescribedDevice
 from exomuscle.exo.device.symbolic import SymbolicDevice
@@ -18,27 +15,9 @@ from exomuscle.exo.validation.solve import rms, solution_series, user_torque_rat
 from exomuscle.ocp.engine import OCP
 from exomuscle.ocp.study_models import StudyModel, solver_settings
 from golden.baseline import check, tolerance
-from golden.test_golden_tasks import DEFAULT_CR_WEIGHTS
+from golden.test_golden_tasks import DEFAULT_CR_WEIGHTS, config, es_data  # noqa: F401  (fixtures)
 
 EXACT, SOLVER, TORQUE = tolerance(), tolerance(rel=1e-5, abs=1e-9), tolerance(rel=1e-4, abs=1e-6)
-
-
-@pytest.fixture(scope="module")
-def config():
-    return load_config(REPO_ROOT / "config" / "config.yaml")
-
-
-@pytest.fixture(scope="module")
-def es_data(model, sym, config):
-    from exomuscle.kinematics.dynamics import inverse_dynamics, smooth_kinematics
-    from exomuscle.ocp.task_data import TaskData
-    from exomuscle.recordings.synthetic import joint_trajectory
-
-    gravity = np.array([0.0, -config["dynamics"]["gravity_m_s2"], 0.0])
-    t, q = joint_trajectory(model, "es", 100.0)
-    q, qd, qdd = smooth_kinematics(t, q, **config["kinematics"]["filter"])
-    return TaskData(t, q, qd, qdd, inverse_dynamics(sym, q, qd, qdd, gravity), np.tile(gravity, (t.size, 1)),
-                    model.coordinate_names)
 
 
 @pytest.fixture(scope="module")
