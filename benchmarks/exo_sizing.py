@@ -5,7 +5,11 @@ one run each, same machine. A derived trial (S1, S2) needs its basis' record: it
 <basis>.json, so run the sizing first (`make reproduce` or `snakemake exo_sizing`); the active trials need only the
 customised device.
 
-    .venv/bin/python benchmarks/exo_sizing.py [--trials control a7 s2] [--codegen] [--json PATH]
+    .venv/bin/python benchmarks/exo_sizing.py [--trials control a7 s2] [--kinematics prescribed coupled] [--codegen]
+                                              [--json PATH]
+
+--kinematics solves each trial with each way of putting the device in the OCP (exo.sizing.device_kinematics;
+default: the config's), one after the other in the same run.
 
 The pipeline's default, exo.sizing.codegen false, evaluates the point functions in CasADi's virtual machine (each trial
 being another problem, compiling each costs more than it saves); --codegen compiles them, as ocp_speed.py does.
@@ -35,11 +39,11 @@ from exomuscle.exo.sizing.stage import design  # noqa: E402
 from exomuscle.ocp.study_models import prepare_ocp  # noqa: E402
 from ocp_speed import study_inputs  # noqa: E402
 
-COLUMNS = [("trial", 8), ("tasks", 9), ("iterations", 10), ("wall s", 7), ("x arm", 6), ("status", 40)]
+COLUMNS = [("trial", 8), ("device", 10), ("tasks", 9), ("iterations", 10), ("wall s", 7), ("x arm", 6), ("status", 40)]
 
 
 def print_row(r: dict) -> None:
-    values = [r["trial"], " ".join(r["tasks"]), r["iterations"], f"{r['wall_s']:.1f}",
+    values = [r["trial"], r.get("device_kinematics", "-"), " ".join(r["tasks"]), r["iterations"], f"{r['wall_s']:.1f}",
               "-" if r.get("ratio") is None else f"{r['ratio']:.1f}", " ".join(sorted(set(r["statuses"])))]
     print(" ".join(f"{v!s:>{w}}" for v, (_, w) in zip(values, COLUMNS)), flush=True)
 
@@ -64,6 +68,8 @@ def basis_choices(trial, base_dir, steps, catalogue):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", nargs="+", default=["control", "a7"])
+    parser.add_argument("--kinematics", nargs="+", choices=["prescribed", "coupled"], default=None,
+                        help="exo.sizing.device_kinematics to solve each trial with (default: the config's)")
     parser.add_argument("--codegen", action="store_true", help="compile the point functions (default: as the config)")
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
     record.add_json_option(parser)
@@ -107,15 +113,17 @@ def main() -> None:
             if trial.derived:
                 motors, springs = basis_choices(trial, REPO_ROOT / "results" / "exo" / study / "sizing", steps,
                                                 catalogue)
-            start = time.perf_counter()
-            rec = solve_trial(model, tasks, base, trial, motors, settings, catalogue, springs)
-            wall = time.perf_counter() - start
-            r = {"trial": name, "tasks": sorted(rec["tasks"]), "wall_s": wall, "ratio": wall / arm["wall_s"],
-                 "iterations": sum(t["iterations"] for t in rec["tasks"].values()),
-                 "statuses": [t["status"] for t in rec["tasks"].values()],
-                 "solve_s": {t: v["wall_s"] for t, v in rec["tasks"].items()}}
-            rows.append(r)
-            print_row(r)
+            for kinematics in args.kinematics or [settings.device_kinematics]:
+                start = time.perf_counter()
+                rec = solve_trial(model, tasks, base, trial, motors,
+                                  dataclasses.replace(settings, device_kinematics=kinematics), catalogue, springs)
+                wall = time.perf_counter() - start
+                r = {"trial": name, "device_kinematics": kinematics, "tasks": sorted(rec["tasks"]), "wall_s": wall,
+                     "ratio": wall / arm["wall_s"], "iterations": sum(t["iterations"] for t in rec["tasks"].values()),
+                     "statuses": [t["status"] for t in rec["tasks"].values()],
+                     "solve_s": {t: v["wall_s"] for t, v in rec["tasks"].items()}}
+                rows.append(r)
+                print_row(r)
         print("# wall s: build and solve of every task (a shared-spring trial is one NLP over them); x arm: over the "
               "arm alone's")
     record.write(args.json, "exo_sizing", rows)

@@ -280,6 +280,7 @@ exo:
     weights: {p_T: 6.3e+3, p_Q: 1.6e-5, p_A: 1.0e-9}
     n_intervals: 20
     codegen: false
+    device_kinematics: prescribed
     shared_springs: true
     torque_weights: {}
     ipopt: {tol: 1.0e-8, max_iter: 3000}

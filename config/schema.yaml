@@ -1572,6 +1572,11 @@ properties:
             description: Compile the point functions to C (the OCP's compile cache). Off by default - each trial compiles its own device functions, minutes per trial (the Jacobian alone took 238 s); in CasADi's VM the solves are slower but start at once.
             type: boolean
             default: false
+          device_kinematics:
+            description: "How the device enters each trial's OCP (exomuscle.exo.sizing.solve): prescribed - its kinematics solved once along the task and the device as data channels of the user's equation, the free springs through a basis channel (exomuscle.exo.device.prescribed); coupled - its coordinates, rates and the loop's multipliers as NLP variables at every point (exomuscle.exo.device.part). tests/exo/test_exo_sizing.py checks that both find the same optimum."
+            type: string
+            enum: [prescribed, coupled]
+            default: prescribed
           shared_springs:
             description: A trial that frees its springs solves every task in one NLP sharing them (one spring set, ocp.shared); false solves each task on its own (one optimum per task, then the selection's conservative choice).
             type: boolean

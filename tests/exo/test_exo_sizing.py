@@ -204,6 +204,36 @@ def test_an_elbow_motor_lowers_the_elbows_rms_torque_and_leaves_the_others(study
     assert row["motor_elbow_flexion_rms_nm"] == pytest.approx(motor["rms_nm"], rel=1e-9)
 
 
+def test_the_prescribed_sizing_finds_the_coupled_optimum(study, model, efe_data, catalogue):
+    """E.FE on 6 intervals, every motor and every spring mounted and free (A7's device): the device's kinematics
+    prescribed by the task (the channels, the springs through their basis channel) and coupled in the NLP (its
+    coordinates and the loop's multipliers as variables) give the same user torques, motor torques and springs, to
+    a ten-thousandth: the solved motion tracks the identified one, where the prescription holds."""
+    base = study[0]
+    motors = {m.name: m.catalogue_model for m in base.motors}
+    springs = {s.name: (s.stiffness, s.rest_angle) for s in base.torsion_springs}
+    springs.update({s.name: (s.force,) for s in base.tension_springs})
+    device = trial_device(base, model, motors, catalogue, springs)
+    figures = {}
+    for kinematics in ("coupled", "prescribed"):
+        settings = SizingSettings(n_intervals=6, codegen=False, ipopt={"tol": 1e-8}, device_kinematics=kinematics)
+        ocp, sol = solve_task(model, efe_data, device, settings, True, catalogue)
+        assert sol.success, (kinematics, sol.status)
+        figures[kinematics] = task_figures(ocp, sol, device, catalogue)
+    coupled, prescribed = figures["coupled"], figures["prescribed"]
+    scale = max(coupled["user_rms_nm"].values())
+    for joint, value in coupled["user_rms_nm"].items():
+        assert prescribed["user_rms_nm"][joint] == pytest.approx(value, abs=1e-4 * scale), joint
+    for motor, m in coupled["motors"].items():
+        assert prescribed["motors"][motor]["rms_nm"] == pytest.approx(m["rms_nm"], rel=1e-4, abs=1e-5), motor
+        assert prescribed["motors"][motor]["peak_usage"] <= 1 + 1e-6
+    for name, value in coupled["springs"].items():
+        scale_spring = 100.0 if name.endswith("_force") else 1.0
+        assert prescribed["springs"][name] == pytest.approx(value, abs=1e-4 * scale_spring), name
+    with pytest.raises(ValueError, match="device_kinematics"):
+        SizingSettings.from_config({"weights": {"p_T": 1.0, "p_Q": 1.0, "p_A": 1.0}, "device_kinematics": "loose"})
+
+
 def test_the_time_rms_is_the_quadratures():
     """sqrt(∫ x² dt / T) by the Radau weights: a constant's value; sin over one period, 1/√2 (exact to the rule's
     order on 10 intervals)."""

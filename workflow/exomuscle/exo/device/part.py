@@ -111,6 +111,17 @@ def split_springs(device, values) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return values[:n_t], values[n_t:2 * n_t], values[2 * n_t:]
 
 
+def spring_block(device, bounds: SpringBounds, start) -> ParameterBlock:
+    """The springs as time-invariant decision variables (the dynamic sizing's k, q0 and F_TGS, Eq. 5.5), in
+    spring_labels' order, started from `start` (k, q0, F) within `bounds`."""
+    n_t, n_g = len(device.torsion_springs), len(device.tension_springs)
+    lower = np.r_[np.full(n_t, bounds.stiffness[0]), np.full(n_t, bounds.rest_angle[0]), np.full(n_g, bounds.force[0])]
+    upper = np.r_[np.full(n_t, bounds.stiffness[1]), np.full(n_t, bounds.rest_angle[1]), np.full(n_g, bounds.force[1])]
+    guess = np.clip(np.r_[tuple(start)], lower, upper)
+    return ParameterBlock("springs", spring_labels(device), lower, upper, lambda sample: guess[None, :],
+                          scale=np.r_[np.ones(2 * n_t), np.full(n_g, 100.0)])
+
+
 class Motors:
     """The device's motors as OCP pieces, shared by the rigid (device_part) and the compliant (CompliantBraces) parts:
     the control block Q_A within ± each stall torque, its torque-speed line |τ| + τ_s |ω| / ω_0 ≤ τ_s as four linear
@@ -180,15 +191,7 @@ def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
     names, eq = tuple(device.coordinate_names), tuple(device.equation_names)
     labels = spring_labels(device)
     free_springs = spring_bounds is not None and len(labels) > 0
-    parameters = ()
-    if free_springs:
-        n_t, n_g = len(device.torsion_springs), len(device.tension_springs)
-        b = spring_bounds
-        lower = np.r_[np.full(n_t, b.stiffness[0]), np.full(n_t, b.rest_angle[0]), np.full(n_g, b.force[0])]
-        upper = np.r_[np.full(n_t, b.stiffness[1]), np.full(n_t, b.rest_angle[1]), np.full(n_g, b.force[1])]
-        start = np.clip(np.r_[k, q0, F], lower, upper)
-        parameters = (ParameterBlock("springs", labels, lower, upper, lambda sample: start[None, :],
-                                     scale=np.r_[np.ones(2 * n_t), np.full(n_g, 100.0)]),)
+    parameters = (spring_block(device, spring_bounds, (k, q0, F)),) if free_springs else ()
 
     def spring_values(pt):
         return split_springs(device, pt["springs"]) if free_springs else (k, q0, F)

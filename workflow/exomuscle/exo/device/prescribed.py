@@ -18,7 +18,11 @@ What it assumes: the solved motion stays on the identified one, so that the devi
 Bᵀ ID_e and Bᵀ S, are those of the identified motion. The OCP tracks that motion (RMSE_traj of a millimetre or so), and
 `prescription_error` measures the assumption on every solution: the loop closed again by Newton on the solved motion,
 and the device's load on the user there against the prescribed one. The coupled part remains for what needs the
-device's coordinates free: compliant braces (exo.device.compliant) and free springs (the dynamic sizing).
+device's coordinates free: compliant braces (exo.device.compliant).
+
+Free springs (the dynamic sizing's k, q0 and F_TGS as decision variables, Eq. 5.5) stay cheap: Q_springs is linear
+in (k, k∘q0, F) at a prescribed q_E (a torsion spring's −k q_j + k q0_j on its joint, a gas spring's −F ∂ℓ/∂q_E), so
+one more channel holds Bᵀ of its three columns and the NLP multiplies it by those products of its parameters.
 """
 from __future__ import annotations
 
@@ -30,7 +34,7 @@ from scipy.interpolate import CubicSpline
 
 from exomuscle.exo.device.loop import Loop, LoopState
 from exomuscle.exo.device.motors import MotorSpec
-from exomuscle.exo.device.part import Motors
+from exomuscle.exo.device.part import Motors, SpringBounds, spring_block, spring_labels, split_springs
 from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.ocp.parts import APPLIED, REQUIRED, Dynamics, Part
 from exomuscle.ocp.task_data import TaskData
@@ -39,16 +43,25 @@ REQUIRED_CHANNEL, SPRINGS_CHANNEL = "exo_required", "exo_springs"  # b = Bᵀ ID
 INERTIA_CHANNEL = "exo_inertia"  # Bᵀ M_E B (n_u × n_u, column-major): the device's inertia seen by the user
 TRANSMISSION_CHANNEL = "exo_transmission"  # Bᵀ S (n_u × n_motors, column-major)
 VELOCITY_CHANNEL = "exo_qd_E"  # q̇_E = B q̇_u (n_v): the motors' speeds
+SPRING_BASIS_CHANNEL = "exo_spring_basis"  # Bᵀ ∂Q_springs/∂(k, k∘q0, F) (n_u × n_springs, column-major): free springs
 
 
 class PrescribedDevice:
     """One device on one user with its kinematics prescribed by the task: the channels it adds to the task data, the
     OCP part that reads them, and the check of a solution. Build once per device and user."""
 
-    def __init__(self, sdev: SymbolicDevice, springs=None, catalogue: Mapping[str, MotorSpec] | None = None):
+    def __init__(self, sdev: SymbolicDevice, springs=None, catalogue: Mapping[str, MotorSpec] | None = None,
+                 spring_bounds: SpringBounds | None = None):
+        """`springs` (k, q0, F): their fixed values, or with `spring_bounds` the start of the free springs."""
         self.sdev, self.loop = sdev, Loop(sdev)
         self.motors = Motors(sdev, catalogue)
         self.springs = springs if springs is not None else sdev.default_spring_values()
+        self.spring_bounds = spring_bounds if spring_bounds is not None and spring_labels(sdev.device) else None
+        if self.spring_bounds is not None:  # the springs' load comes from the basis channel, times the NLP's values
+            k, q0, F = self.springs
+            self._fixed_springs = (np.zeros_like(k), np.zeros_like(q0), np.zeros_like(F))
+        else:
+            self._fixed_springs = self.springs
         q, qd, qdd, g = (ca.SX.sym(n, k) for n, k in (("q", sdev.n_v), ("qd", sdev.n_v), ("qdd", sdev.n_v), ("g", 3)))
         self._mass = ca.Function("device_mass_matrix", [q], [ca.jacobian(sdev.inverse_dynamics(q, qd, qdd, g), qdd)])
 
@@ -64,13 +77,31 @@ class PrescribedDevice:
     def channels(self, q, qd, qdd, gravity, q_v0=None) -> tuple[dict[str, np.ndarray], LoopState]:
         """The device's channels (N, size) along samples in time order, and the loop state they come from."""
         state = self.state(q, qd, qdd, q_v0)
-        forces = self.loop.device_forces(state, gravity, springs=self.springs)
+        forces = self.loop.device_forces(state, gravity, springs=self._fixed_springs)
         inertia = self.user_inertia(state)
         values = {REQUIRED_CHANNEL: forces["required"] - np.einsum("kij,kj->ki", inertia, qdd),
                   INERTIA_CHANNEL: inertia.transpose(0, 2, 1).reshape(len(q), -1),
                   SPRINGS_CHANNEL: forces["applied"], TRANSMISSION_CHANNEL: self.transmission(state),
                   VELOCITY_CHANNEL: state.qd_v}
+        if self.spring_bounds is not None:
+            values[SPRING_BASIS_CHANNEL] = self.spring_basis(state)
         return values, state
+
+    def spring_basis(self, state: LoopState) -> np.ndarray:
+        """Bᵀ of Q_springs' columns in (k, k∘q0, F) (N, n_u × n_springs, column-major) along a loop state: each
+        torsion spring's −e_j q_j and e_j, each gas spring's −∂ℓ/∂q_E, evaluated as Q_springs at unit values."""
+        d = self.sdev.device
+        n_t, n_g = len(d.torsion_springs), len(d.tension_springs)
+        unit_sets = ([(e, np.zeros(n_t), np.zeros(n_g)) for e in np.eye(n_t)]
+                     + [(e, e, np.zeros(n_g)) for e in np.eye(n_t)]
+                     + [(np.zeros(n_t), np.zeros(n_t), e) for e in np.eye(n_g)])
+        n = len(state.q_v)
+        q_v = state.q_v.T
+        columns = [np.asarray(self.sdev.spring_forces.map(n)(q_v, *(np.tile(u[:, None], (1, n)) for u in unit))).T
+                   for unit in unit_sets]  # each (N, n_v)
+        columns[n_t:2 * n_t] = [c - columns[i] for i, c in enumerate(columns[n_t:2 * n_t])]  # e_j alone
+        basis = np.stack(columns, axis=2)  # (N, n_v, n_springs)
+        return np.einsum("kvu,kvs->kus", state.B, basis).transpose(0, 2, 1).reshape(n, -1)
 
     def transmission(self, state: LoopState) -> np.ndarray:
         """Bᵀ S (N, n_u × n_motors, column-major) along a loop state."""
@@ -84,23 +115,35 @@ class PrescribedDevice:
         """The device on the user's coordinates, for a problem whose task data is `task_data(...)`: the motor torques
         Q_A (controls within ± each stall torque) through Bᵀ S, the device's inertia and weight Bᵀ ID_e and its springs'
         Bᵀ Q_springs as data, the torque-speed lines at the prescribed motor speeds and p_A ∫ |Q_A|²."""
-        motors, n_u = self.motors, self.sdev.n_u
-        n_m = len(motors.specs)
+        motors, n_u, device = self.motors, self.sdev.n_u, self.sdev.device
+        n_m, free = len(motors.specs), self.spring_bounds is not None
+        labels = spring_labels(device)
+
+        def springs(pt):
+            if not free:
+                return pt.data(SPRINGS_CHANNEL)
+            k, q0, F = split_springs(device, pt["springs"])
+            return (ca.reshape(pt.data(SPRING_BASIS_CHANNEL), n_u, len(labels)) @ ca.vertcat(k, k * q0, F)
+                    + pt.data(SPRINGS_CHANNEL))
 
         def applied(pt):
-            springs = pt.data(SPRINGS_CHANNEL)
             if not n_m:
-                return springs
-            return ca.reshape(pt.data(TRANSMISSION_CHANNEL), n_u, n_m) @ pt["Q_A"] + springs
+                return springs(pt)
+            return ca.reshape(pt.data(TRANSMISSION_CHANNEL), n_u, n_m) @ pt["Q_A"] + springs(pt)
+
+        def responses(sol) -> dict:
+            values = sol.trajectory.parameters["springs"][:, 0] if free else np.r_[tuple(self.springs)]
+            return {"springs": dict(zip(labels, np.asarray(values, float).tolist())), **motors.responses(sol)}
 
         def required(pt):
             return ca.reshape(pt.data(INERTIA_CHANNEL), n_u, n_u) @ pt["qdd"] + pt.data(REQUIRED_CHANNEL)
 
         dynamics = (Dynamics(f"{name}_inertia_gravity", REQUIRED, required),
                     Dynamics(f"{name}_motors_springs", APPLIED, applied))
-        return Part(name, controls=motors.controls(), terms=motors.terms(motor_weight), dynamics=dynamics,
-                    constraints=motors.constraints(lambda pt: pt.data(VELOCITY_CHANNEL)),
-                    responses=(self.motors.responses,))
+        parameters = (spring_block(device, self.spring_bounds, self.springs),) if free else ()
+        return Part(name, controls=motors.controls(), parameters=parameters, terms=motors.terms(motor_weight),
+                    dynamics=dynamics, constraints=motors.constraints(lambda pt: pt.data(VELOCITY_CHANNEL)),
+                    responses=(responses,))
 
     # --- what a solution gives ------------------------------------------------------------------------------
     def solved_state(self, sol) -> LoopState:

@@ -12,6 +12,11 @@ task's OCP sharing the springs block (ocp.shared), so one spring set serves ES, 
 (selection.select_springs) then picks one set for all tasks, conservatively. Trials with fixed springs
 solve task by task (nothing couples them).
 
+The device enters either with its kinematics prescribed by the task (`device_kinematics: prescribed`, the default:
+exo.device.prescribed, the loop closed once along the identified motion and the device as data channels, the free
+springs included) or coupled to the user's in the NLP (`coupled`: exo.device.part, its coordinates, rates and the
+loop's multipliers as variables at every point).
+
 RMS values are time RMS over the collocation points (the Radau quadrature), sqrt(∫ x² dt / T), per task and over
 the tasks together (Σ ∫ x² dt / Σ T).
 """
@@ -25,6 +30,7 @@ import numpy as np
 from exomuscle.exo.device.definition import Device
 from exomuscle.exo.device.motors import MotorSpec
 from exomuscle.exo.device.part import SpringBounds, device_part, spring_labels
+from exomuscle.exo.device.prescribed import VELOCITY_CHANNEL, PrescribedDevice
 from exomuscle.exo.device.symbolic import SymbolicDevice
 from exomuscle.exo.sizing.design import Trial
 from exomuscle.exo.sizing.trial_device import trial_device
@@ -36,6 +42,7 @@ from exomuscle.ocp.study_models import OCPSettings, StudyModel
 from exomuscle.ocp.task_data import TaskData
 
 WEIGHTS = ("p_T", "p_Q", "p_A")
+DEVICE_KINEMATICS = ("prescribed", "coupled")
 # How far a motor's torque-speed usage may exceed 1 and still count as inside its line (IPOPT's tolerance on the
 # path constraint |τ| + τ_s |ω| / ω_0 ≤ τ_s, relative).
 LIMIT_TOLERANCE = 1e-6
@@ -52,6 +59,7 @@ class SizingSettings:
     codegen: bool = True
     shared_springs: bool = True
     torque_weights: Mapping[str, float] = field(default_factory=dict)  # β per coordinate in Q (empty: Eq. 4.5's 1)
+    device_kinematics: str = "prescribed"  # or "coupled" (the module's docstring)
 
     @classmethod
     def from_config(cls, cfg: Mapping) -> "SizingSettings":
@@ -63,10 +71,13 @@ class SizingSettings:
             raise KeyError(f"exo.sizing.weights: unknown {sorted(set(weights) - set(WEIGHTS))}; known {list(WEIGHTS)}")
         if int(cfg.get("n_intervals", 20)) < 1:
             raise ValueError(f"exo.sizing.n_intervals must be at least 1, got {cfg.get('n_intervals')}")
+        kinematics = cfg.get("device_kinematics", cls.device_kinematics)
+        if kinematics not in DEVICE_KINEMATICS:
+            raise ValueError(f"exo.sizing.device_kinematics: {kinematics!r} is not one of {DEVICE_KINEMATICS}")
         return cls({k: float(v) for k, v in weights.items()}, int(cfg.get("n_intervals", 20)),
                    dict(cfg.get("ipopt", {})), SpringBounds.from_config(cfg.get("spring_bounds", {})),
                    bool(cfg.get("codegen", True)), bool(cfg.get("shared_springs", True)),
-                   {k: float(v) for k, v in cfg.get("torque_weights", {}).items()})
+                   {k: float(v) for k, v in cfg.get("torque_weights", {}).items()}, kinematics)
 
     def ocp_settings(self) -> OCPSettings:
         return OCPSettings(model="aom", n_intervals=self.n_intervals, ipopt=dict(self.ipopt), codegen=self.codegen,
@@ -80,11 +91,17 @@ def time_rms(values: np.ndarray, quadrature: np.ndarray) -> np.ndarray:
 
 def build_task_ocp(model: Model, data: TaskData, device: Device, settings: SizingSettings, free_springs: bool,
                    catalogue: Mapping[str, MotorSpec], user: SymbolicModel | None = None) -> OCP:
-    """One trial's OCP on one task: the AOM with the device part (springs free or fixed at the device's)."""
+    """One trial's OCP on one task: the AOM with the device part (springs free or fixed at the device's), its
+    kinematics prescribed or coupled (settings.device_kinematics)."""
     ocp_settings = settings.ocp_settings()
     arm = StudyModel(model, ocp_settings)
     sdev = SymbolicDevice(device, user or arm.sym)
-    part = device_part(sdev, catalogue=catalogue, spring_bounds=settings.spring_bounds if free_springs else None)
+    bounds = settings.spring_bounds if free_springs else None
+    if settings.device_kinematics == "prescribed":
+        prescribed = PrescribedDevice(sdev, catalogue=catalogue, spring_bounds=bounds)
+        part, data = prescribed.part(), prescribed.task_data(data)
+    else:
+        part = device_part(sdev, catalogue=catalogue, spring_bounds=bounds)
     return OCP(arm.problem().with_part(part, name=f"aom+{device.name}"), data, ocp_settings.transcription())
 
 
@@ -118,7 +135,8 @@ def task_figures(ocp: OCP, sol: Solution, device: Device, catalogue: Mapping[str
     out["springs"] = dict(zip(labels, np.asarray(values, float).tolist()))
     if device.motors:
         tau = traj.controls_at_points("Q_A")
-        omega = traj.points["qd_E"][[device.joint_index(m.joint) for m in device.motors]]
+        joints = [device.joint_index(m.joint) for m in device.motors]
+        omega = (traj.points["qd_E"] if "qd_E" in traj.points else np.asarray(ocp.sample[VELOCITY_CHANNEL]).T)[joints]
         for i, m in enumerate(device.motors):
             spec = catalogue[m.catalogue_model]
             usage = (np.abs(tau[i]) + spec.stall_torque * np.abs(omega[i]) / spec.no_load_speed) / spec.stall_torque
