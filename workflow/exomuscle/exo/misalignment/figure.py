@@ -51,7 +51,9 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
     fig, axes = plt.subplots(len(MEASURES), len(lines), figsize=(3.6 * len(lines), 2.4 * len(MEASURES)),
                              squeeze=False, sharex="col")
     aligned = table[table["axis"] == ZERO]
+    share_row = [m for m, _, _ in MEASURES].index("cocontraction")
     for j, (axis, line, column) in enumerate(lines):
+        share_drawn = False
         on = pd.concat([aligned.assign(**{column: 0.0}), table[(table["axis"] == axis) & (table["line"] == line)]])
         for (braces, task, cost), g in on.groupby(["braces", "task", "cost"], sort=False):
             g = g.sort_values(column)
@@ -62,6 +64,7 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
                 ax = axes[i, j]
                 y = g[measure].where(g["sum_rrms_fm_pct"] >= SHARE_UNDEFINED_BELOW_PCT) \
                     if measure == "cocontraction" else g[measure]
+                share_drawn |= measure == "cocontraction" and bool(y.notna().any())
                 ax.plot(g[column], y, "-" if rigid else "-.", color=colour, lw=1.0, marker=marker, ms=4,
                         mfc=colour if rigid else "none", label=f"{cost} {task} {braces}" if i == 0 else None)
                 ax.plot(g.loc[~ok, column], g.loc[~ok, measure], linestyle="none", marker=marker, ms=7,
@@ -75,6 +78,10 @@ def misalignment_figure(table: pd.DataFrame, thesis: pd.DataFrame, out: str, dpi
         for i, (measure, _, _) in enumerate(MEASURES):
             top = axes[i, j].dataLim.y1
             axes[i, j].set_ylim(0.0, max(1.1 * top if np.isfinite(top) else 0.0, MIN_SPAN.get(measure, 0.0), 1e-12))
+        if not share_drawn:  # say why the panel is empty rather than leave it blank
+            axes[share_row, j].text(0.5, 0.5, "muscle forces all but vanished\n(Σ rRMS_FM < "
+                                    f"{SHARE_UNDEFINED_BELOW_PCT:g} %): share not drawn", ha="center", va="center",
+                                    fontsize=7, color="0.35", transform=axes[share_row, j].transAxes)
         axes[0, j].set_title(f"{axis}: {line}", fontsize=9)
         axes[-1, j].set_xlabel("offset (mm)" if column == "offset_mm" else "offset (°)")
     # beside the last column, where it hides no point (inside, it covered the end of a line)
