@@ -1,11 +1,14 @@
 """Speed of one validation solve (the arm-and-muscles OCP with the exoskeleton attached) against the same solve
 without the device: same task, cost, weights (the study's Table 4.13, ocp.study_weights), grid and machine, one run
-each, with rigid braces both ways the pipeline can solve them (exo.validation.device_kinematics: `coupled`, the
-device's coordinates in the NLP, and `prescribed`, its kinematics solved once along the task, with the prescription
-error of the solution); with --bushing, one more row per stiffness scale (1 by default: exo.bushing's stiffness; `--bushing 1 10 100`
-multiplies it) with compliant braces (exo.device.compliant) in place of the rigid body cuts, each started from the rigid
-braces' solution through exo.bushing's continuation as the pipeline's solves are, and the figures that compare them
-(C, the muscles' elbow torque, the braces' deflection).
+each, with rigid braces the ways the pipeline can solve them: `--kinematics` prescribed (the device's kinematics solved
+once along the task, with the prescription error of the solution; the default) and coupled (the device's coordinates in
+the NLP: an order of magnitude slower), and `--motor-torques` designed (the motors play the torques designed on the task
+by exo.validation.design, whose solve gets its own row; the default, exo.validation.motor_torques) and optimised (the
+motors optimised with the muscles at exo.validation.motor_weight). With --bushing, one more row per stiffness scale (1
+by default: exo.bushing's stiffness; `--bushing 1 10 100` multiplies it) with compliant braces (exo.device.compliant) in
+place of the rigid body cuts, each started from the coupled rigid braces' solution (solved for it if not asked for)
+through exo.bushing's continuation as the pipeline's solves are, and the figures that compare them (C, the muscles'
+elbow torque, the braces' deflection).
 
 Both NLPs are built as the pipeline builds them (`exomuscle.ocp.study_models.build`,
 `exomuscle.exo.validation.solve.build` with the customised device of results/exo/<study>/device.json and exo.validation's motors and p_A). Linear algebra
@@ -13,6 +16,7 @@ runs on one thread (OMP_NUM_THREADS=1, set before anything is imported). It read
 customised device: run `snakemake results/exo/<study>/device.json` first (or `make reproduce`).
 
     .venv/bin/python benchmarks/exo_validation.py [--task es] [--cost cr] [--intervals 50] [--no-codegen]
+                                                  [--kinematics prescribed coupled] [--motor-torques designed optimised]
                                                   [--bushing [SCALE ...]] [--device JSON] [--json PATH]
 
 --no-codegen evaluates both NLPs' point functions in CasADi's virtual machine (exo.validation.codegen: false); by
@@ -35,12 +39,15 @@ from exomuscle.core.config import load_config  # noqa: E402
 from exomuscle.core.resources import REPO_ROOT  # noqa: E402
 from exomuscle.exo.device.compliant import Bushing  # noqa: E402
 from exomuscle.exo.device.definition import Device  # noqa: E402
+from exomuscle.exo.device.motors import load_catalogue  # noqa: E402
+from exomuscle.exo.validation.design import DesignedTorques, design_settings, play  # noqa: E402
+from exomuscle.exo.sizing.solve import solve_task  # noqa: E402
 from exomuscle.exo.validation.solve import build as build_with_device  # noqa: E402
 from exomuscle.exo.validation.solve import load_task, rms, with_motors  # noqa: E402
 from exomuscle.ocp.study_models import prepare_ocp, solver_settings  # noqa: E402
 from ocp_speed import study_inputs  # noqa: E402
 
-COLUMNS = [("task", 5), ("cost", 4), ("device", 11), ("intervals", 9), ("variables", 9), ("constraints", 11),
+COLUMNS = [("task", 5), ("cost", 4), ("device", 20), ("intervals", 9), ("variables", 9), ("constraints", 11),
            ("iterations", 10), ("build s", 7), ("solve s", 8), ("s/iteration", 11), ("status", 24)]
 
 
@@ -63,6 +70,10 @@ def main() -> None:
     parser.add_argument("--cost", default="cr", choices=["cr", "fo", "wen"])
     parser.add_argument("--intervals", type=int, default=None, help="default: the config's ocp.n_intervals")
     parser.add_argument("--no-codegen", action="store_true", help="CasADi's virtual machine, no C compile")
+    parser.add_argument("--kinematics", nargs="+", choices=["prescribed", "coupled"], default=["prescribed"],
+                        help="the rigid braces' device kinematics to solve (exo.validation.device_kinematics)")
+    parser.add_argument("--motor-torques", nargs="+", choices=["designed", "optimised"], default=None,
+                        help="what the motors do (exo.validation.motor_torques; default the config's)")
     parser.add_argument("--bushing", type=float, nargs="*", default=None, metavar="SCALE",
                         help="also solve with compliant braces, exo.bushing's stiffness times each SCALE (default 1)")
     parser.add_argument("--config", default=str(REPO_ROOT / "config" / "config.yaml"))
@@ -96,43 +107,67 @@ def main() -> None:
         print_row(rows[-1])
         device = with_motors(Device.from_json(device_json), validation["motors"])
         muscle_torque = {"none": rms(ocp.problem.context.muscle_elbow_torque(rows[-1]["solution"])[0])}
-        braces = [("exo", None), ("prescribed", None)]
-        measured = Bushing.from_config(config["exo"]["bushing"])
-        for scale in ([] if args.bushing is None else args.bushing or [1.0]):
-            braces.append((f"bushing×{scale:g}", dataclasses.replace(measured.scaled(scale),
-                                                                     continuation=measured.continuation)))
-        for label, bushing in braces:
-            kinematics = "prescribed" if label == "prescribed" else "coupled"
-            ocp, arm, _, compliant, prescribed = build_with_device(inputs, device, args.cost, *common,
-                                                                   codegen=not args.no_codegen, bushing=bushing,
-                                                                   kinematics=kinematics)
-            device_weights = {**weights, "p_A": validation["motor_weight"]}
-            if compliant is None:
-                sol, steps = ocp.solve(device_weights), []
-            else:  # from the rigid braces' solution through exo.bushing's continuation, as the pipeline's jobs do
-                sol, steps = compliant.solve(ocp, device_weights, rows[1]["solution"])
-            rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
+        modes = args.motor_torques or [validation["motor_torques"]]
+        designed = None
+        if "designed" in modes:  # the design's AOM solve, once, as rule exo_validation_design solves it
+            settings = design_settings(config["exo"]["sizing"], solver_cfg, not args.no_codegen, "prescribed")
+            design_ocp, design = solve_task(model, data, device, settings, False, load_catalogue())
+            rows.append(row("design", args.task, "-", solver_cfg["n_intervals"], design_ocp, design))
             print_row(rows[-1])
-            if prescribed is not None:
-                rows[-1]["prescription_error"] = prescribed.prescription_error(sol)
-                print("#   prescription error: " + ", ".join(f"{k} {v:.3g}"
-                                                           for k, v in rows[-1]["prescription_error"].items()))
-            muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])
-            if compliant is not None:
+            tau = design.trajectory.controls["Q_A"]
+            designed = DesignedTorques(design_ocp.grid.control_times, tau, tuple(m.name for m in device.motors),
+                                       design.status, design.success, "benchmark")
+        kinematics = list(args.kinematics) + (["coupled"] if args.bushing is not None and "coupled" not in
+                                              args.kinematics else [])
+        device_weights = {**weights, "p_A": validation["motor_weight"]}
+        rigid = {}
+        for mode in modes:
+            for kind in kinematics:
+                label = f"{'exo' if kind == 'coupled' else kind}/{mode}"
+                ocp, arm, _, _, prescribed = build_with_device(inputs, device, args.cost, *common,
+                                                               codegen=not args.no_codegen, kinematics=kind,
+                                                               motor_limits=mode == "optimised")
+                if mode == "designed":
+                    play(ocp, designed)
+                sol = ocp.solve(device_weights)
+                rigid[(kind, mode)] = sol
+                rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
+                print_row(rows[-1])
+                if prescribed is not None:
+                    rows[-1]["prescription_error"] = prescribed.prescription_error(sol)
+                    print("#   prescription error: " + ", ".join(f"{k} {v:.3g}"
+                                                               for k, v in rows[-1]["prescription_error"].items()))
+                muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])
+            measured = Bushing.from_config(config["exo"]["bushing"])
+            for scale in ([] if args.bushing is None else args.bushing or [1.0]):
+                label = f"bushing×{scale:g}/{mode}"
+                bushing = dataclasses.replace(measured.scaled(scale), continuation=measured.continuation)
+                ocp, arm, _, compliant, _ = build_with_device(inputs, device, args.cost, *common,
+                                                              codegen=not args.no_codegen, bushing=bushing,
+                                                              motor_limits=mode == "optimised")
+                if mode == "designed":
+                    play(ocp, designed)
+                sol, steps = compliant.solve(ocp, device_weights, rigid[("coupled", mode)])
+                rows.append(row(label, args.task, args.cost, solver_cfg["n_intervals"], ocp, sol))
+                print_row(rows[-1])
+                muscle_torque[label] = rms(arm.muscle_elbow_torque(sol)[0])
                 rows[-1].update(compliant.deflection_responses(sol), continuation=steps)
                 print("#   continuation: " + ", ".join(f"×{s['stiffness_factor']:g} {s['iterations']} it "
                                                         f"{s['wall_s']:.1f} s {s['status']}" for s in steps))
-        for r in rows[1:3]:
-            print(f"# with the device ({r['device']}): {r['solve_s'] / rows[0]['solve_s']:.1f}x the solve time, "
+        for r in rows[1:]:
+            r["solve_ratio"] = r["solve_s"] / rows[0]["solve_s"]
+            print(f"# {r['device']}: {r['solve_ratio']:.1f}x the solve time without the device, "
                   f"{r['build_s'] / rows[0]['build_s']:.1f}x the build time")
         for r in rows[1:]:
+            if r["device"] == "design":
+                continue
             r["c_pct"] = 100.0 * muscle_torque[r["device"]] / muscle_torque["none"]
             print(f"# {r['device']}: C = {r['c_pct']:.3g} % (muscles' elbow torque RMS {muscle_torque[r['device']]:.4g} "
                   f"against {muscle_torque['none']:.4g} N·m without the device)")
-        for r in rows[3:]:
-            print(f"# {r['device']}: {r['solve_s'] / rows[1]['solve_s']:.1f}x the coupled rigid braces' solve time; RMS "
-                  "deflection " + ", ".join(f"{b} {r['brace_deflection_rms_mm'][b]:.2f} mm / "
-                                            f"{r['brace_rotation_rms_deg'][b]:.2f}°" for b in r["brace_deflection_rms_mm"]))
+            if "brace_deflection_rms_mm" in r:
+                print(f"#   RMS deflection " + ", ".join(f"{b} {r['brace_deflection_rms_mm'][b]:.2f} mm / "
+                                                       f"{r['brace_rotation_rms_deg'][b]:.2f}°"
+                                                       for b in r["brace_deflection_rms_mm"]))
         for r in rows:
             r.pop("solution", None)
     record.write(args.json, "exo_validation", rows)

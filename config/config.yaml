@@ -250,6 +250,7 @@ exo:
     costs: [cr, fo, wen]
     motors: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270,
              elbow_flexion: XH540-W270, pro_sup: XM430-W350}
+    motor_torques: designed
     motor_weight: 1.0e-6
     codegen: true
     device_kinematics: prescribed

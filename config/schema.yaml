@@ -1368,7 +1368,7 @@ properties:
                 c7: {description: C7 on the thorax, a marker's name or a point., oneOf: [{type: string}, {$ref: "#/$defs/segment_point"}]}
                 ts: {description: The trigonum spinae on the scapula, a marker's name or a point., oneOf: [{type: string}, {$ref: "#/$defs/segment_point"}]}
       validation:
-        description: "The validation of chapter 5.2-5.3 (exomuscle.exo.validation): the arm-and-muscles OCP of each of `tasks` with the customised device attached (motor torques as controls within their stall torques and torque-speed lines), at the functional-task stage's weights (forces.weights), one job per (task, cost) in results/exo/<study>/validation/<task>/<cost>/; Tables 5.2-5.3 in results/exo/<study>/validation.csv and one figure per task (like Figures 5.5-5.7). Target `snakemake exo_validation`."
+        description: "The validation of chapter 5.2-5.3 (exomuscle.exo.validation): the arm-and-muscles OCP of each of `tasks` with the customised device attached (its motors playing the torques they were designed to give, or optimised with the muscles: motor_torques), at the functional-task stage's weights (forces.weights), one job per (task, cost) in results/exo/<study>/validation/<task>/<cost>/; Tables 5.2-5.3 in results/exo/<study>/validation.csv and one figure per task (like Figures 5.5-5.7). Target `snakemake exo_validation`."
         type: object
         additionalProperties: false
         default: {}
@@ -1395,8 +1395,13 @@ properties:
             type: object
             additionalProperties: {type: string, description: "A model of resources/exo/motors.csv (e.g. XH540-W270)."}
             default: {shoulder_abduction: XH540-W270, shoulder_flexion_front: XH540-W270, shoulder_flexion_rear: XH540-W270, elbow_flexion: XH540-W270, pro_sup: XM430-W350}
+          motor_torques:
+            description: "What the motors do while the muscles are solved. designed - they play the torques the device was designed to give on the task (exomuscle.exo.validation.design): the dynamic sizing's OCP (arm-only model with the device, exo.sizing.weights and ipopt, these motors, springs as the device has them) solved once per task on the validation's grid on the customised device, in results/exo/<study>/validation/<task>/design/ (controls.csv); the study's device was designed on inverse dynamics and validated with muscles (its chapter 6.3). A misaligned device of the sweep plays the aligned design, its torque-speed lines left out and stats.json's motor_torque_speed_usage_max giving how far the played torques exceed them. optimised - the motors are controls within their stall torques and torque-speed lines, priced by motor_weight, optimised with the muscles: they take whatever each muscle cost does not want and cancel any spurious load, so C then measures the cost and not the device."
+            type: string
+            enum: [designed, optimised]
+            default: designed
           motor_weight:
-            description: "p_A (N^-2 m^-2 s^-1) of the term p_A * integral |Q_A|^2 dt that makes the over-actuated motor torques unique; the study's cost has no motor term, so it is small: at 1e-6 the motors carry the elbow torque (Cr's forces at 0 on a synthetic ES), at 1e-3 the user carries part of the device's weight (C above 100 %)."
+            description: "p_A (N^-2 m^-2 s^-1) of the term p_A * integral |Q_A|^2 dt that makes the over-actuated motor torques unique (motor_torques optimised; with designed torques the term is a constant); the study's cost has no motor term, so it is small: at 1e-6 the motors carry the elbow torque (Cr's forces at 0 on a synthetic ES), at 1e-3 the user carries part of the device's weight (C above 100 %)."
             type: number
             exclusiveMinimum: 0
             default: 1.0e-6

@@ -90,11 +90,12 @@ def test_a_new_offset_solves_that_offset_alone(run):
 def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
     """exo.misalignment.braces [rigid, bushing]: three bushing solves (the aligned one included), no rigid one again;
     their rows carry their deflections and start their own lines. Last in the module: it changes the sweep's table.
-    The bushings are 100 times the measured stiffness, with one continuation step (×10 of that): at the measured
-    stiffness each solve takes hundreds of iterations (config/README.md, exo.bushing), which is not what this
-    test is about."""
+    The bushings are 100 times the measured stiffness, with two continuation steps (×10 and ×3 of that): at the
+    measured stiffness each solve takes hundreds of iterations (config/README.md, exo.bushing), which is not what this
+    test is about. With the motors playing the designed torques (exo.validation.motor_torques), one step (×10) left
+    this tiny study's aligned solve to stop with Error_In_Step_Computation at the last step."""
     stiff = {"translational_stiffness_n_per_m": [370000.0, 225000.0, 315000.0],
-             "rotational_stiffness_nm_per_rad": [1060.0, 200.0, 1200.0], "continuation": [10.0]}
+             "rotational_stiffness_nm_per_rad": [1060.0, 200.0, 1200.0], "continuation": [10.0, 3.0]}
     both = {"exo": {"misalignment": {"braces": ["rigid", "bushing"]}, "bushing": stiff}}
     assert planned(run, "exo_misalignment", both) == {"exo_misalignment_bushing_solve": 3,
                                                       "exo_misalignment_table": 1, "exo_misalignment_figure": 1,
@@ -110,8 +111,8 @@ def test_compliant_braces_solve_every_point_again_beside_the_rigid_ones(run):
     aligned_solve = out / "misalignment" / "bushing" / "aligned" / "aligned" / "es" / "cr"
     stats = json.loads((aligned_solve / "stats.json").read_text())
     assert stats["braces"] == "bushing" and stats["started_from"]["from"] == "rigid braces"
-    # the continuation: ×10, then exo.bushing's stiffness, the solve's constant
-    assert [s["stiffness_factor"] for s in stats["started_from"]["continuation"]] == [10.0, 1.0]
+    # the continuation: ×10, ×3, then exo.bushing's stiffness, the solve's constant
+    assert [s["stiffness_factor"] for s in stats["started_from"]["continuation"]] == [10.0, 3.0, 1.0]
     assert stats["constants"]["bushing_stiffness"] == pytest.approx(
         2 * (stiff["translational_stiffness_n_per_m"] + stiff["rotational_stiffness_nm_per_rad"]))
     braces = pd.read_csv(aligned_solve / "braces.csv")

@@ -140,10 +140,24 @@ def exo_device(task):
 
 
 def exo_validation_solve_inputs(wildcards):
-    """A validation solve's task, customised device and weights (the functional-task stage's source)."""
+    """A validation solve's task, customised device and weights (the functional-task stage's source), and with
+    exo.validation.motor_torques `designed` the task's motor design (rule exo_validation_design), which a sweep
+    point's misaligned device plays too."""
     exo_validation_costs()
-    return {**ocp_task_inputs(wildcards.task), "device": exo_device(wildcards.task),
+    design = {"design": exo_validation_design(wildcards.task)} if EXO_VAL["motor_torques"] == "designed" else {}
+    return {**ocp_task_inputs(wildcards.task), "device": exo_device(wildcards.task), **design,
             **forces_weights_inputs(SimpleNamespace(variant=vocab.variant_of("amm", wildcards.cost)))}
+
+
+def exo_validation_design(task):
+    return f"{EXO_VAL_DIR}/{task}/design"
+
+
+def exo_validation_design_params():
+    """What the motor design reads of exo.sizing (its weights, IPOPT's options, Q's β): the trials are not read."""
+    return {"sizing": {k: SIZING[k] for k in ("weights", "ipopt", "torque_weights") if k in SIZING},
+            "motors": EXO_VAL["motors"], "device_kinematics": EXO_VAL["device_kinematics"],
+            "codegen": EXO_VAL["codegen"]}
 
 
 def exo_users():

@@ -1,6 +1,7 @@
 # The exoskeleton's validation with muscles (chapter 5.2-5.3, exomuscle.exo.validation): the user's torques from
-# inverse dynamics without and with the customised device (Table 5.2, no muscles), one arm-and-muscles solve with the
-# device per (task, cost) at the functional-task stage's weights, Tables 5.2-5.3 beside the study's, one figure per
+# inverse dynamics without and with the customised device (Table 5.2, no muscles), the motor torques the device was
+# designed to give on each task (exo.validation.motor_torques), one arm-and-muscles solve with the device per
+# (task, cost) at the functional-task stage's weights, Tables 5.2-5.3 beside the study's, one figure per
 # task (Figures 5.5-5.7). Its paths and input functions are in exo_common.smk.
 
 
@@ -27,6 +28,32 @@ rule exo_validation_id:
         runtime=10,
     script:
         "../scripts/exo_validation_id.py"
+
+
+rule exo_validation_design:
+    input:
+        unpack(lambda w: ocp_task_inputs(w.task)),
+        device=lambda w: exo_device(w.task),
+        resources=EXO_RESOURCES,
+    output:
+        design=directory(f"{EXO_VAL_DIR}/{{task}}/design"),
+    params:
+        **ocp_build_params(),
+        **exo_validation_design_params(),
+    wildcard_constraints:
+        task=vocab.wildcard(vocab.TASKS),
+    threads: 1
+    log:
+        f"logs/{STUDY}/exo/validation/{{task}}_design.log",
+    benchmark:
+        f"benchmarks/out/{STUDY}/exo/validation/{{task}}_design.tsv"
+    conda:
+        ENV
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/exo_validation_design.py"
 
 
 rule exo_validation_solve:

@@ -2,7 +2,8 @@
 exo_misalignment_bushing_crossed: one functional task with one muscle cost and a device attached (the customised one,
 or a sweep point's), by rigid braces (the device's kinematics prescribed or coupled: exo.validation.device_kinematics)
 or, when the rule gives `bushing` (exo.bushing), compliant ones; with `starts`,
-the best of one compliant solve from each of those solutions (cross-starts)."""
+the best of one compliant solve from each of those solutions (cross-starts). With `design` (exo.validation.motor_torques
+designed) the motors play the task's designed torques."""
 import os
 from pathlib import Path
 
@@ -29,4 +30,4 @@ solve_validation(inputs, device, w.task, w.cost, p.solver, p.muscles, p.lab_up_a
                  p.motor_weight, snakemake.output.solve, p.codegen,
                  Bushing.from_config(p.bushing) if hasattr(p, "bushing") else None,
                  starts={label: Path(folder) / SOLUTION for label, folder in zip(p.start_labels, i.starts)}
-                 if hasattr(p, "start_labels") else None, kinematics=p.device_kinematics)
+                 if hasattr(p, "start_labels") else None, kinematics=p.device_kinematics, designed=i.get("design"))

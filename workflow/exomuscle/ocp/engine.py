@@ -196,6 +196,27 @@ class OCP:
             values.append(value)
         return np.concatenate(values) if values else np.zeros(0)
 
+    def fix_control(self, block: str, values: np.ndarray) -> None:
+        """Hold the control block `block` at `values` (physical units, (size, columns) as Trajectory.controls holds
+        it) in every later solve: both its bounds become the values, so IPOPT takes them as data. Why bounds and not
+        another problem: a quantity that another solve decided (the exoskeleton's designed motor torques) then stays
+        where every reader of a solution looks for it, its terms and constraints unchanged. Values outside the
+        block's bounds are an error."""
+        lower, upper = self.unpack(self.lbx), self.unpack(self.ubx)
+        held = np.asarray(values, float)
+        if held.shape != lower.controls[block].shape:
+            raise ValueError(f"problem {self.problem.name}: control {block} is {lower.controls[block].shape} "
+                             f"(size, columns), the values to hold it at are {held.shape}")
+        outside = (held < lower.controls[block]) | (held > upper.controls[block])
+        if outside.any():
+            row, column = np.argwhere(outside)[0]
+            raise ValueError(f"problem {self.problem.name}: control {block}[{row}] at column {column} would be held at "
+                             f"{held[row, column]:.6g}, outside its bounds [{lower.controls[block][row, column]:.6g}, "
+                             f"{upper.controls[block][row, column]:.6g}] ({int(outside.sum())} values outside)")
+        lower.controls[block][...] = held
+        upper.controls[block][...] = held
+        self.lbx, self.ubx = self.layout.pack(lower), self.layout.pack(upper)
+
     # --- solving ----------------------------------------------------------------------------------------
     def solve(self, weights: Mapping[str, float], warm_start: dict | None = None,
               constants: Mapping[str, Any] | None = None) -> "Solution":

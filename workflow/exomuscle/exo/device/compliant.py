@@ -203,14 +203,15 @@ class CompliantBraces:
         return {STIFFNESS: factor * self.K}
 
     def part(self, name: str = "exoskeleton", springs=None, catalogue: Mapping[str, MotorSpec] | None = None,
-             motor_weight: str = "p_A", velocity_bound: float = 20.0) -> Part:
+             motor_weight: str = "p_A", velocity_bound: float = 20.0, motor_limits: bool = True) -> Part:
         """The device as an OCP part on the user's coordinates: algebraic z, ż, z̈ (the independent device
-        coordinates, their velocities and accelerations), the motors (part.Motors), the quasi-static deflection's
-        velocity and acceleration constraints, the device's equations of motion and the bushings' generalised forces
-        on the user; initial guess the rigid braces' Newton solution along the task."""
+        coordinates, their velocities and accelerations), the motors (part.Motors; `motor_limits` False: no
+        torque-speed lines), the quasi-static deflection's velocity and acceleration constraints, the device's
+        equations of motion and the bushings' generalised forces on the user; initial guess the rigid braces' Newton
+        solution along the task."""
         sdev, device, T = self.sdev, self.sdev.device, ca.DM(self.T)
         ind = self.independent
-        motors = Motors(sdev, catalogue)
+        motors = Motors(sdev, catalogue, motor_limits)
         k, q0, F = springs if springs is not None else sdev.default_spring_values()
         guess = _Guess(Loop(sdev), (k, q0, F))
 

@@ -126,10 +126,12 @@ class Motors:
     """The device's motors as OCP pieces, shared by the rigid (device_part) and the compliant (CompliantBraces) parts:
     the control block Q_A within ± each stall torque, its torque-speed line |τ| + τ_s |ω| / ω_0 ≤ τ_s as four linear
     path constraints per motor, the p_A term, S Q_A on the device's coordinates and the responses (RMS torque
-    against nominal). A device without motors gives no block, constraint or term."""
+    against nominal). A device without motors gives no block, constraint or term. `limits` False leaves out the
+    torque-speed lines: for torques another solve designed (OCP.fix_control), which a motor on another device or
+    motion may not be able to give; `torque_speed_usage` then says by how much."""
 
-    def __init__(self, sdev: SymbolicDevice, catalogue: Mapping[str, MotorSpec] | None = None):
-        self.device, self.n_v = sdev.device, sdev.n_v
+    def __init__(self, sdev: SymbolicDevice, catalogue: Mapping[str, MotorSpec] | None = None, limits: bool = True):
+        self.device, self.n_v, self.limits = sdev.device, sdev.n_v, limits
         self.specs = motor_specs(sdev, catalogue)
         self.stall = np.array([s.stall_torque for s in self.specs])
         self.slope = self.stall / np.array([s.no_load_speed for s in self.specs]) if self.specs else self.stall
@@ -151,7 +153,7 @@ class Motors:
 
     def constraints(self, joint_velocities) -> tuple[PathConstraint, ...]:
         """The torque-speed lines; `joint_velocities(pt)` gives every device coordinate's velocity (n_v)."""
-        if not self.specs:
+        if not self.specs or not self.limits:
             return ()
         stall, slope = self.stall, self.slope
 
@@ -163,6 +165,12 @@ class Motors:
 
         n = 4 * len(self.specs)
         return (PathConstraint("motor_torque_speed", torque_speed, np.full(n, -np.inf), np.zeros(n)),)
+
+    def torque_speed_usage(self, torques: np.ndarray, joint_velocities: np.ndarray) -> np.ndarray:
+        """(|τ| + τ_s |ω| / ω_0) / τ_s per motor and sample, torques (n_motors, N) and the device's joint velocities
+        (n_v, N): above 1 where the torque-speed line cannot give the torque."""
+        omega = np.asarray(joint_velocities, float)[self.rows]
+        return (np.abs(torques) + self.slope[:, None] * np.abs(omega)) / self.stall[:, None]
 
     def terms(self, motor_weight: str) -> tuple[Term, ...]:
         return (Term("A", motor_weight, lambda pt: ca.sumsqr(pt["Q_A"])),) if self.specs else ()
@@ -180,12 +188,14 @@ class Motors:
 
 def device_part(sdev: SymbolicDevice, name: str = "exoskeleton", springs=None,
                 catalogue: Mapping[str, MotorSpec] | None = None, motor_weight: str = "p_A",
-                velocity_bound: float = 20.0, spring_bounds: SpringBounds | None = None) -> Part:
+                velocity_bound: float = 20.0, spring_bounds: SpringBounds | None = None,
+                motor_limits: bool = True) -> Part:
     """The device on the user's coordinates (the problem's coordinates must be the user model's, in order).
-    `springs` (k, q0, F): their fixed values, or with `spring_bounds` the initial guess of the springs block."""
+    `springs` (k, q0, F): their fixed values, or with `spring_bounds` the initial guess of the springs block.
+    `motor_limits` False: no torque-speed lines (Motors)."""
     device = sdev.device
     nv, nh = sdev.n_v, sdev.n_h
-    motors = Motors(sdev, catalogue)
+    motors = Motors(sdev, catalogue, motor_limits)
     k, q0, F = springs if springs is not None else sdev.default_spring_values()
     guess = _Guess(Loop(sdev), (k, q0, F))
     names, eq = tuple(device.coordinate_names), tuple(device.equation_names)

@@ -51,10 +51,11 @@ class PrescribedDevice:
     OCP part that reads them, and the check of a solution. Build once per device and user."""
 
     def __init__(self, sdev: SymbolicDevice, springs=None, catalogue: Mapping[str, MotorSpec] | None = None,
-                 spring_bounds: SpringBounds | None = None):
-        """`springs` (k, q0, F): their fixed values, or with `spring_bounds` the start of the free springs."""
+                 spring_bounds: SpringBounds | None = None, motor_limits: bool = True):
+        """`springs` (k, q0, F): their fixed values, or with `spring_bounds` the start of the free springs.
+        `motor_limits` False: no torque-speed lines (part.Motors)."""
         self.sdev, self.loop = sdev, Loop(sdev)
-        self.motors = Motors(sdev, catalogue)
+        self.motors = Motors(sdev, catalogue, motor_limits)
         self.springs = springs if springs is not None else sdev.default_spring_values()
         self.spring_bounds = spring_bounds if spring_bounds is not None and spring_labels(sdev.device) else None
         if self.spring_bounds is not None:  # the springs' load comes from the basis channel, times the NLP's values

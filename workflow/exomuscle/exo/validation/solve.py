@@ -2,9 +2,10 @@
 
 - Table 5.2 needs no muscles: the user's torques from inverse dynamics without the device (the arm alone) and with
   it (the arm plus Bᵀ ID_e, the device's weight and inertia carried by the user, motors and springs off).
-- Table 5.3: the arm-and-muscles OCP of a functional task with the device as one more part (exo.device.part): the motor
-  torques are controls within the motors' limits, the calibrated weights, and p_A ∫|Q_A|² (a small weight: the
-  study's cost has no motor term; see config/README.md, exo.validation.motor_weight). The user torque ratio
+- Table 5.3: the arm-and-muscles OCP of a functional task with the device as one more part (exo.device.part), at the
+  calibrated weights. The motors play the torques the device was designed to give (exo.validation.design, the
+  default `designed`), or, `optimised`, are controls within their limits priced by p_A ∫|Q_A|² (a small weight: the
+  study's cost has no motor term; see config/README.md, exo.validation). The user torque ratio
   C = RMS(Q_M,exo) / RMS(Q_M,ref) · 100 (Eq. 5.7) compares the muscles' elbow torque with the device to the
   functional-task solve's without it.
 - Beside the study: the brace interaction wrenches along the task (−λ of each body cut) and the spurious torques
@@ -27,9 +28,10 @@ from exomuscle.exo.device.compliant import BUSHING, RIGID, Bushing, CompliantBra
 from exomuscle.exo.device.definition import Device
 from exomuscle.exo.device.loop import Loop, brace_wrenches
 from exomuscle.exo.device.motors import load_catalogue
-from exomuscle.exo.device.part import device_part
+from exomuscle.exo.device.part import Motors, device_part
 from exomuscle.exo.device.prescribed import PrescribedDevice
 from exomuscle.exo.device.symbolic import SymbolicDevice
+from exomuscle.exo.validation.design import play, read_designed_torques
 from exomuscle.model.definition import Model
 from exomuscle.muscles.cocontraction import cocontraction
 from exomuscle.muscles.definition import MUSCLES
@@ -127,12 +129,14 @@ DEVICE_KINEMATICS = ("prescribed", "coupled")
 
 
 def build(inputs: dict, device: Device, cost: str, solver_cfg: dict, muscles_cfg: dict, lab_up_axis: str,
-          gravity_m_s2: float, codegen: bool = True, bushing: Bushing | None = None, kinematics: str = "coupled"
-          ) -> tuple[OCP, StudyModel, SymbolicDevice, CompliantBraces | None, PrescribedDevice | None]:
+          gravity_m_s2: float, codegen: bool = True, bushing: Bushing | None = None, kinematics: str = "coupled",
+          motor_limits: bool = True) -> tuple[OCP, StudyModel, SymbolicDevice, CompliantBraces | None,
+                                               PrescribedDevice | None]:
     """The AMM OCP of one task and cost with the device attached, and what built it: with rigid braces the device's
     kinematics `prescribed` by the task (exo.device.prescribed, returned last) or `coupled` to the user's in the NLP
     (exo.device.part); with `bushing`, compliant braces (exo.device.compliant, returned fourth), always coupled.
-    `codegen` False evaluates the point functions in CasADi's virtual machine instead of compiling them."""
+    `codegen` False evaluates the point functions in CasADi's virtual machine instead of compiling them;
+    `motor_limits` False leaves out the motors' torque-speed lines (for designed torques: exo.validation.design)."""
     if kinematics not in DEVICE_KINEMATICS:
         raise ValueError(f"exo.validation.device_kinematics: {kinematics!r} is not one of {DEVICE_KINEMATICS}")
     model, data = load_task(inputs, lab_up_axis, gravity_m_s2)
@@ -142,12 +146,12 @@ def build(inputs: dict, device: Device, cost: str, solver_cfg: dict, muscles_cfg
     compliant = prescribed = None
     if bushing is not None:
         compliant = CompliantBraces(sdev, bushing)
-        part = compliant.part(velocity_bound=settings.velocity_bound)
+        part = compliant.part(velocity_bound=settings.velocity_bound, motor_limits=motor_limits)
     elif kinematics == "prescribed":
-        prescribed = PrescribedDevice(sdev)
+        prescribed = PrescribedDevice(sdev, motor_limits=motor_limits)
         part, data = prescribed.part(), prescribed.task_data(data)
     else:
-        part = device_part(sdev, velocity_bound=settings.velocity_bound)
+        part = device_part(sdev, velocity_bound=settings.velocity_bound, motor_limits=motor_limits)
     ocp = OCP(arm.problem().with_part(part, name=f"amm-{cost}+exoskeleton"), data, settings.transcription())
     return ocp, arm, sdev, compliant, prescribed
 
@@ -233,6 +237,28 @@ def solution_series(ocp: OCP, sol, sdev: SymbolicDevice, compliant: CompliantBra
     return motors, pd.DataFrame(rows)
 
 
+def device_joint_velocities(sol, compliant: CompliantBraces | None = None,
+                            prescribed: PrescribedDevice | None = None) -> np.ndarray:
+    """(P, n_v): every device coordinate's velocity at the collocation points of a solve."""
+    traj = sol.trajectory
+    if prescribed is not None:
+        return prescribed.solved_state(sol).qd_v
+    if compliant is not None:
+        return (compliant.T @ traj.points["qd_E"]).T
+    return traj.points["qd_E"].T
+
+
+def torque_speed_usage_max(sdev: SymbolicDevice, sol, compliant: CompliantBraces | None = None,
+                           prescribed: PrescribedDevice | None = None) -> dict[str, float]:
+    """Per motor, the largest (|τ| + τ_s |ω| / ω_0) / τ_s over the task: above 1 where its torque-speed line cannot
+    give the torque it was asked for (designed torques played on another device or motion)."""
+    if not sdev.device.motors:
+        return {}
+    usage = Motors(sdev).torque_speed_usage(sol.trajectory.controls_at_points("Q_A"),
+                                            device_joint_velocities(sol, compliant, prescribed).T)
+    return {m.name: float(u) for m, u in zip(sdev.device.motors, usage.max(axis=1))}
+
+
 def spurious_torque_rms_nm(motors: pd.DataFrame, names) -> float:
     """RMS over the task of the norm of the forearm motors' spurious torques (motors.csv's `<coord>_spurious_nm`)."""
     return rms(np.linalg.norm(motors[[f"{n}_spurious_nm" for n in names]].to_numpy(), axis=1))
@@ -241,7 +267,8 @@ def spurious_torque_rms_nm(motors: pd.DataFrame, names) -> float:
 def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_cfg: dict, muscles_cfg: dict,
                      lab_up_axis: str, gravity_m_s2: float, weights: dict[str, float], weights_source: str,
                      motor_weight: float, out_dir: str, codegen: bool = True, bushing: Bushing | None = None,
-                     starts: Mapping[str, str] | None = None, kinematics: str = "coupled") -> dict:
+                     starts: Mapping[str, str] | None = None, kinematics: str = "coupled",
+                     designed: str | Path | None = None) -> dict:
     """One validation solve: the OCP stage's files, elbow_moments.csv (each muscle's d·F about the elbow, at the
     state times), motors.csv and braces.csv (solution_series), and in stats.json the validation's numbers. A solve
     that does not converge keeps every output, flagged (success false, IPOPT's status). `bushing`: compliant braces
@@ -250,9 +277,17 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
     primal-dual solution kept in solution.npz. `starts` (label -> another compliant solve's solution.npz): the
     cross-starts instead (ocp.strategies.best_of), the best of one solve from each. `kinematics`: rigid braces with
     the device's kinematics prescribed by the task or coupled (build); the rigid start of compliant braces is coupled,
-    as their blocks are."""
+    as their blocks are. `designed` (a folder of exo.validation.design): the motors play its torques, in every solve
+    of this validation, instead of being optimised; stats.json then gives the design's status and each motor's largest
+    torque-speed usage on this device."""
+    played = read_designed_torques(designed, tuple(m.name for m in device.motors)) if designed else None
     ocp, arm, sdev, compliant, prescribed = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis,
-                                                  gravity_m_s2, codegen, bushing, kinematics)
+                                                  gravity_m_s2, codegen, bushing, kinematics, played is None)
+    if played is not None:
+        play(ocp, played)
+        if not played.success:
+            log.warning("%s %s: the motors play a design that did not converge (%s, %s)", task, cost, played.status,
+                        played.source)
     weights = {**weights, "p_A": motor_weight}
     started = None
     if starts:
@@ -269,7 +304,10 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
                      record["status"], record["iterations"], record["objective"])
         log.info("%s %s: kept the solve from %s", task, cost, kept)
     elif compliant is not None:  # from the rigid braces' solution (CompliantBraces.warm_start says why)
-        rigid_ocp = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen)[0]
+        rigid_ocp = build(inputs, device, cost, solver_cfg, muscles_cfg, lab_up_axis, gravity_m_s2, codegen,
+                          motor_limits=played is None)[0]
+        if played is not None:
+            play(rigid_ocp, played)
         rigid = rigid_ocp.solve(weights)
         started = {"from": "rigid braces", "status": rigid.status, "iterations": rigid.iterations,
                    "wall_s": rigid.wall_s, "used": rigid.success}
@@ -297,6 +335,9 @@ def solve_validation(inputs: dict, device: Device, task: str, cost: str, solver_
              "device_kinematics": "coupled" if prescribed is None else "prescribed",
              "prescription_error": None if prescribed is None else prescribed.prescription_error(sol),
              "started_from": started, "cocontraction": cocontraction(moments, forces),
+             "motor_torques": "optimised" if played is None else "designed",
+             "motor_design": None if played is None else played.record(),
+             "motor_torque_speed_usage_max": torque_speed_usage_max(sdev, sol, compliant, prescribed),
              "device_motors": {m.name: m.catalogue_model for m in device.motors},
              "muscle_elbow_torque_rms_nm": rms(moments["net"]),
              "elbow_motor_torque_rms_nm": rms(motors[f"{ELBOW_MOTOR}_motor_torque_nm"]),

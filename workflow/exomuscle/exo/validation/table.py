@@ -57,7 +57,10 @@ def device_effect(solve: str, reference: str) -> dict:
     moments_with = pd.read_csv(Path(solve) / "elbow_moments.csv")
     moments_without = pd.read_csv(Path(reference) / "elbow_moments.csv")
     m_with, m_without = moments_with["net"], moments_without["net"]
-    row = {"status": s["status"], "success": s["success"], "iter": s["iter"], "wall_s": s["wall_s"],
+    design = s.get("motor_design") or {}
+    # a solve that played a design which did not converge is no result either (its own status stays IPOPT's)
+    row = {"status": s["status"], "success": bool(s["success"] and design.get("success", True)), "iter": s["iter"],
+           "wall_s": s["wall_s"],
            "reference_status": r["status"], "reference_success": r["success"],
            # C compares two solves: empty when they share weights, pricing, muscles and grid (LIKE_WITH_LIKE)
            "differs_from_reference": " ".join(pricing_differences(s, r)),
@@ -67,6 +70,12 @@ def device_effect(solve: str, reference: str) -> dict:
            "spurious_torque_rms_nm": s["spurious_torque_rms_nm"],
            "rmse_traj_mm": s["rmse_traj_mm"], "rrmse_q_pct": s["rrmse_q_pct"],
            "device_kinematics": s.get("device_kinematics", "coupled"),
+           # designed: the motors played their task's design (exo.validation.design), whose status is beside it, and
+           # the largest torque-speed usage of any motor on this device (above 1: more than its line gives)
+           "motor_torques": s.get("motor_torques", "optimised"),
+           "motor_design_status": design.get("status", ""),
+           "motor_torque_speed_usage_max": max((s.get("motor_torque_speed_usage_max") or {}).values(),
+                                               default=float("nan")),
            # the prescribed kinematics' check (exo.device.prescribed): NaN when the device was coupled
            "device_load_error_max_pct": (s.get("prescription_error") or {}).get("device_load_error_max_pct",
                                                                                  float("nan")),
