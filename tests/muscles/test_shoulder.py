@@ -171,3 +171,18 @@ def test_validation_table_on_tasks(geometry, committed):
     fitted = rows.drop(index=UNFITTED)
     assert (fitted["usable_length_rrmse_pct"] <= LENGTH_GOAL_PCT).all()
     assert rows.loc[UNFITTED, "path"].startswith("via points (reference broken")
+
+
+def test_uniformly_scaled_model_scales_lengths_and_moment_arms(geometry, committed):
+    """Every bone, joint offset and correction scales with its bone, so a model scaled by s throughout has
+    s times the lengths and moment arms."""
+    from exomuscle.model.scaling import GROUPS, Subject, build_model
+
+    s = 1.1
+    scaled = build_model(Subject("male", 75.0, 1.75), {g: s for g in GROUPS}, {"markers": {}}, with_inertia=False)
+    poses, _ = committed
+    q = poses[poses["set"] == "task"][scaled.coordinate_names].to_numpy()[::25]
+    L, d = geometry.evaluate(q)
+    Ls, ds = ShoulderGeometry(SymbolicModel(scaled)).evaluate(q)
+    assert np.allclose(Ls, s * L, rtol=1e-12, atol=0)
+    assert np.allclose(ds, s * d, rtol=1e-10, atol=1e-14)

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from exomuscle.core.resources import resource
-from exomuscle.muscles.shoulder.definition import MUSCLES
+from exomuscle.muscles.shoulder.definition import MOMENT_COORDINATES, MUSCLES
 from exomuscle.muscles.shoulder.reference import MODEL_FILE, read_reference, sha256
 
 REPO = Path(__file__).resolve().parents[2]
@@ -29,10 +29,13 @@ poser = MoblPoser(osim_path, model)
 poses = pd.read_csv(poses_csv).set_index("pose").loc[picks]
 out = []
 for pose, row in poses.iterrows():
-    matched, lengths, straight, arms, _ = at_pose(poser, row[model.coordinate_names].to_numpy(float), None)
+    q = row[model.coordinate_names].to_numpy(float)
+    matched, lengths, straight, arms, _ = at_pose(poser, q, None)
+    poser.match(q, matched.mobl)
+    pq = poser.mobl.getMuscles().get("PQ").computeMomentArm(poser.state, poser.coords.get("pro_sup"))
     out.append({"pose": int(pose), "lengths": lengths.tolist(), "straight": straight.tolist(),
                 "arms": arms.tolist(), "residual_deg": matched.residual_deg,
-                "origin_residual_m": matched.origin_residual_m})
+                "origin_residual_m": matched.origin_residual_m, "pq_compute_moment_arm": pq})
 print(json.dumps(out))
 """
 
@@ -66,7 +69,10 @@ def test_fresh_opensim_run_matches_committed_reference(mobl_file):
         finite = np.isfinite(committed["length_m"].to_numpy())
         assert np.allclose(lengths[finite], committed["length_m"].to_numpy()[finite], atol=1e-9, rtol=0)
         assert np.allclose(item["straight"], committed["straight_length_m"], atol=1e-9, rtol=0)
-        arms = pd.DataFrame(item["arms"], index=list(MUSCLES))
+        arms = pd.DataFrame(item["arms"], index=list(MUSCLES), columns=list(MOMENT_COORDINATES))
         committed_arms = committed.filter(like="moment_arm_").to_numpy()
         ok = np.isfinite(committed_arms)
         assert np.allclose(arms.to_numpy()[ok], committed_arms[ok], atol=1e-7, rtol=0)
+        # where the map is the identity (pro_sup) and the path has no moving point, the central difference
+        # is OpenSim's own computeMomentArm, to its wrapping tolerance
+        assert arms.loc["PQ", "pro_sup"] == pytest.approx(item["pq_compute_moment_arm"], abs=1e-5)
