@@ -117,6 +117,24 @@ def test_pose_matching_recorded(committed):
     assert set(poses[poses["set"] == "task"]["source"]) == {"efe", "es", "zc", "ar"}
 
 
+def test_fitted_poses_exclude_the_validation_frames(committed):
+    """The jittered training frames sit between the validation frames, never on them, and differ from them."""
+    from exomuscle.muscles.shoulder.poses import TASKS
+    from exomuscle.muscles.shoulder.reference import TASK_STRIDE
+
+    poses, _ = committed
+    task, train = poses[poses["set"] == "task"], poses[poses["set"] == "train"]
+    assert (task["frame"] % TASK_STRIDE == 0).all()
+    for t in TASKS:
+        jittered = train[train["source"] == f"jittered_{t}"]
+        assert len(jittered) > 0 and (jittered["frame"] % TASK_STRIDE == TASK_STRIDE // 2).all()
+        assert not set(jittered["frame"]) & set(task[task["source"] == t]["frame"])
+    q_task = task[["shoulder_flexion", "shoulder_abduction", "shoulder_rotation"]].to_numpy()
+    q_train = train[["shoulder_flexion", "shoulder_abduction", "shoulder_rotation"]].to_numpy()
+    nearest = np.min(np.linalg.norm(q_task[:, None] - q_train[None], axis=2), axis=1)
+    assert nearest.min() > 1e-6
+
+
 def test_moment_arm_is_minus_our_length_derivative(geometry, committed):
     poses, _ = committed
     model = geometry.sym.model
