@@ -150,6 +150,8 @@ def fit_muscle(muscle: str, geometry: ShoulderGeometry, q: np.ndarray, ref: pd.D
         held[degree] = _errors(V, D, coef, r_L[ok & hold_rows], [r_d[ok & hold_rows, k] for k in range(len(coords))])
     degree = min(held, key=held.get)
     exps, coef = run(ok, degree)
+    # a polynomial is only known where it was fitted: the OCP must keep these coordinates inside this range
+    info["fitted_range_rad"] = {c: [float(q[ok, i].min()), float(q[ok, i].max())] for c, i in zip(all_coords, idx)}
     info.update(choice=f"via points + polynomial of degree {degree}", degree=degree,
                 holdout_worst_rmse_mm={d: round(1000 * e, 4) for d, e in held.items()})
     scale_body = "humerus" if muscle in GLENOHUMERAL else "radius"
