@@ -25,10 +25,8 @@ FOREARM_COORDINATES = ("elbow_flexion", "pro_sup")
 MOMENT_COORDINATES = SHOULDER_COORDINATES + FOREARM_COORDINATES
 GIRDLE_COORDINATES = ("sc_protraction", "sc_elevation", "ac_protraction", "ac_upward_rotation", "ac_tilt")
 PATH_BODIES = ("thorax", "clavicle", "scapula", "humerus", "ulna", "radius")
-RESOURCE_DIR = "shoulder"
-
-
 ELBOW_CROSSING = ("PT",)  # PQ and SUP run from ulna to radius: they cross pro_sup only
+RESOURCE_DIR = "shoulder"
 
 
 def reference_model() -> Model:

@@ -44,12 +44,11 @@ from exomuscle.muscles.shoulder.definition import (
     via_points,
 )
 from exomuscle.muscles.shoulder.geometry import ShoulderGeometry
+from exomuscle.muscles.shoulder.validation import LENGTH_GOAL_PCT, MOMENT_ARM_GOAL_PCT
 from exomuscle.muscles.validation import relative_rmse_pct
 
 log = logging.getLogger("exomuscle.muscles.shoulder.fit")
 
-LENGTH_GOAL_PCT = 3.0
-MOMENT_ARM_GOAL_PCT = 15.0
 DEGREES = (2, 3, 4, 5)
 HOLDOUT_SHARE = 0.25
 MIN_USABLE_SHARE = 0.5  # below this share of usable training poses the reference is not fitted at all

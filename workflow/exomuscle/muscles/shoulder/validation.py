@@ -21,7 +21,6 @@ from exomuscle.muscles.validation import relative_rmse_pct, rmse
 
 LENGTH_GOAL_PCT = 3.0
 MOMENT_ARM_GOAL_PCT = 15.0
-CURVE_COLUMNS = ["pose", "set", "source", "frame", "muscle", "length_m", "reference_length_m"]
 
 
 def our_curves(geometry: ShoulderGeometry, poses: pd.DataFrame, reference: pd.DataFrame) -> pd.DataFrame:
