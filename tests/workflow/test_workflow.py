@@ -123,7 +123,7 @@ def test_ik_change_reruns_ik_and_downstream_only(workflow_run):
 def test_report_setting_plans_no_kinematics_job(workflow_run):
     jobs = _planned(workflow_run, {"report": {"dpi": 80}})
     assert jobs and set(jobs) <= {"plot_kinematics_task", "plot_kinematics_summary", "muscle_validation", "kinematics",
-                                  "muscles"}
+                                  "muscles", "shoulder_muscle_validation"}
 
 
 def test_recording_change_reruns_everything_downstream(workflow_run):

@@ -126,7 +126,9 @@ def validation_subject():
 
 
 def muscle_outputs():
-    return [f"{MUS}/validation.csv", f"{MUS_FIG}/lengths.png"]
+    """The elbow muscles' validation (chapter 3) and the shoulder muscles' against OpenSim (muscles.smk), the study's
+    whatever it is: both are geometry on committed references."""
+    return [f"{MUS}/validation.csv", f"{MUS_FIG}/lengths.png", "results/muscles/shoulder/validation.csv"]
 
 
 def published_tasks():
